@@ -1,0 +1,264 @@
+//! First-order Hermite interpolation by PH quintics (Farouki & Neff 1995).
+//!
+//! Given end points `p0, p5` and end derivatives `d0 = r'(0)`, `d1 = r'(1)`:
+//! `w0 = sqrt(d0)`, `w2 = ±sqrt(d1)`,
+//! `w1 = -3/4 (w0 + w2) ± 1/4 sqrt(120 (p5 - p0) - 15 (d0 + d1) + 10 w0 w2)`:
+//! four interpolants. The "good" one is chosen by a documented, deterministic
+//! order (see [`select_index`]).
+
+use crate::error::{check_finite, invalid, PhResult};
+use crate::quintic::PlanarPH;
+use crate::C;
+use std::cmp::Ordering;
+use std::f64::consts::TAU;
+
+/// A planar pose: position (m) and heading (radians, normalised to [0, 2pi)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub heading: f64,
+}
+
+/// Normalises an angle to [0, 2pi). `-pi` and `pi` both map to `pi`, so the
+/// two spellings of a U-turn give the same curve.
+pub fn normalize_angle(a: f64) -> f64 {
+    let r = a.rem_euclid(TAU);
+    if r >= TAU {
+        0.0
+    } else {
+        r
+    }
+}
+
+impl Pose {
+    pub fn new(x: f64, y: f64, heading: f64) -> PhResult<Pose> {
+        check_finite("x", x)?;
+        check_finite("y", y)?;
+        check_finite("heading", heading)?;
+        Ok(Pose { x, y, heading: normalize_angle(heading) })
+    }
+    pub fn position(&self) -> C {
+        C::new(self.x, self.y)
+    }
+    /// Unit vector of the heading.
+    pub fn direction(&self) -> C {
+        let (s, c) = self.heading.sin_cos();
+        C::new(c, s)
+    }
+}
+
+/// Criterion that picks the good interpolant among the four.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Select {
+    /// Least absolute rotation index (Farouki & Neff's choice). Default.
+    Rotation,
+    /// Least bending energy.
+    Energy,
+}
+
+/// The four interpolants, in the order (w2 sign, w1 sign) = (+,+), (+,-), (-,+), (-,-).
+pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
+    for (name, z) in [("p0", p0), ("p5", p5), ("d0", d0), ("d1", d1)] {
+        check_finite(&format!("{name}.x"), z.re)?;
+        check_finite(&format!("{name}.y"), z.im)?;
+    }
+    let chord = p5 - p0;
+    let scale = p0.norm().max(p5.norm());
+    if chord.norm() <= 1e-12 * scale || chord.norm() == 0.0 {
+        return invalid(format!(
+            "end points coincide: p0 = ({}, {}), p5 = ({}, {})",
+            p0.re, p0.im, p5.re, p5.im
+        ));
+    }
+    if d0.norm() == 0.0 {
+        return invalid("end derivative d0 has zero length");
+    }
+    if d1.norm() == 0.0 {
+        return invalid("end derivative d1 has zero length");
+    }
+    let w0 = d0.sqrt();
+    let r1 = d1.sqrt();
+    let mut out = [PlanarPH { p0, w: [w0, w0, w0] }; 4];
+    let mut k = 0;
+    for s2 in [1.0, -1.0] {
+        let w2 = r1 * s2;
+        let q = (chord * 120.0 - (d0 + d1) * 15.0 + w0 * w2 * 10.0).sqrt();
+        for s1 in [1.0, -1.0] {
+            let w1 = (w0 + w2) * -0.75 + q * (0.25 * s1);
+            out[k] = PlanarPH { p0, w: [w0, w1, w2] };
+            k += 1;
+        }
+    }
+    for c in &out {
+        if c.w.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+            return invalid("Hermite data too large: the interpolant overflows f64");
+        }
+    }
+    Ok(out)
+}
+
+/// Scores used to rank the four interpolants.
+#[derive(Debug, Clone, Copy)]
+struct Score {
+    regular: bool,
+    primary: f64,
+    secondary: f64,
+    /// Signed turning (radians): decides exact mirror-image ties.
+    signed_turn: f64,
+}
+
+fn score(c: &PlanarPH, sel: Select) -> Score {
+    let (signed_turn, rot) = c.turning();
+    let regular = c.is_regular();
+    match sel {
+        Select::Rotation => Score { regular, primary: rot, secondary: f64::NAN, signed_turn },
+        Select::Energy => Score { regular, primary: c.bending_energy(), secondary: rot, signed_turn },
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
+}
+
+/// Index of the good interpolant. The order is:
+/// 1. regular curves (no zero of `w` on [0, 1]) before singular ones;
+/// 2. the criterion (rotation index or energy), smaller first;
+/// 3. on a tie (relative 1e-9), the other measure (energy or rotation index);
+/// 4. on a further tie (mirror images), the one turning more to the left
+///    (larger signed total turning); then the lowest index.
+pub fn select_index(cands: &[PlanarPH; 4], sel: Select) -> usize {
+    let mut s: [Score; 4] = [score(&cands[0], sel), score(&cands[1], sel), score(&cands[2], sel), score(&cands[3], sel)];
+    let mut best = 0;
+    for i in 1..4 {
+        if better(&mut s, cands, sel, i, best) {
+            best = i;
+        }
+    }
+    best
+}
+
+fn better(s: &mut [Score; 4], c: &[PlanarPH; 4], sel: Select, i: usize, j: usize) -> bool {
+    if s[i].regular != s[j].regular {
+        return s[i].regular;
+    }
+    if !close(s[i].primary, s[j].primary) {
+        return s[i].primary < s[j].primary;
+    }
+    // Secondary measure computed lazily: ties are rare.
+    for k in [i, j] {
+        if s[k].secondary.is_nan() {
+            s[k].secondary = match sel {
+                Select::Rotation => c[k].bending_energy(),
+                Select::Energy => c[k].rotation_index(),
+            };
+        }
+    }
+    if !close(s[i].secondary, s[j].secondary) {
+        return s[i].secondary < s[j].secondary;
+    }
+    match s[i].signed_turn.partial_cmp(&s[j].signed_turn) {
+        Some(Ordering::Greater) if !close(s[i].signed_turn, s[j].signed_turn) => true,
+        _ => false,
+    }
+}
+
+/// The good interpolant of the Hermite data.
+pub fn hermite_select(p0: C, p5: C, d0: C, d1: C, sel: Select) -> PhResult<PlanarPH> {
+    let all = hermite_all(p0, p5, d0, d1)?;
+    Ok(all[select_index(&all, sel)])
+}
+
+/// The good PH quintic between two poses with end derivative magnitudes
+/// `k0, k1` (m per unit parameter; `None` = the chord length).
+pub fn from_poses(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64>, sel: Select) -> PhResult<PlanarPH> {
+    let (p0, p5) = (start.position(), goal.position());
+    let chord = (p5 - p0).norm();
+    let k0 = tangent_magnitude("k0", k0, chord)?;
+    let k1 = tangent_magnitude("k1", k1, chord)?;
+    hermite_select(p0, p5, start.direction() * k0, goal.direction() * k1, sel)
+}
+
+fn tangent_magnitude(name: &str, k: Option<f64>, chord: f64) -> PhResult<f64> {
+    match k {
+        None => Ok(chord),
+        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Some(v) => invalid(format!("{name} must be a finite positive tangent magnitude, got {v}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn published_reference_case() {
+        // Farouki & Dong, ACM TOMS 41(4) 2015, Algorithm 952, sample data.
+        let c = hermite_select(C::new(0.8, 1.4), C::new(4.2, 3.6), C::new(8.0, -3.0), C::new(8.0, -3.0), Select::Rotation)
+            .unwrap();
+        let cp = c.control_points();
+        assert!((cp[2] - C::new(2.837719, 2.514034)).norm() < 1e-6, "{:?}", cp[2]);
+        assert!((cp[3] - C::new(2.162281, 2.485966)).norm() < 1e-6, "{:?}", cp[3]);
+        assert!((c.length() - 4.824164019).abs() < 1e-9);
+        assert!((c.bending_energy() - 2.825698544).abs() < 1e-9);
+        let e = hermite_select(C::new(0.8, 1.4), C::new(4.2, 3.6), C::new(8.0, -3.0), C::new(8.0, -3.0), Select::Energy).unwrap();
+        assert_eq!(e, c);
+    }
+
+    #[test]
+    fn interpolates_hermite_data() {
+        let (p0, p5, d0, d1) = (C::new(1.0, 2.0), C::new(5.0, -1.0), C::new(3.0, 4.0), C::new(-2.0, 1.0));
+        for c in hermite_all(p0, p5, d0, d1).unwrap() {
+            assert!((c.point(0.0) - p0).norm() < 1e-12);
+            assert!((c.point(1.0) - p5).norm() < 1e-12);
+            assert!((c.derivative(0.0, 1) - d0).norm() < 1e-12);
+            assert!((c.derivative(1.0, 1) - d1).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn collinear_data_give_the_straight_line() {
+        let c = hermite_select(C::new(0.0, 0.0), C::new(3.0, 0.0), C::new(3.0, 0.0), C::new(3.0, 0.0), Select::Rotation)
+            .unwrap();
+        assert!(c.is_regular());
+        for i in 0..=10 {
+            assert!(c.point(i as f64 / 10.0).im.abs() < 1e-14);
+        }
+        assert!(c.max_curvature().0 < 1e-12);
+        assert!((c.length() - 3.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn u_turn_spelled_plus_or_minus_pi_is_the_same_curve() {
+        let s = Pose::new(0.0, 0.0, 0.0).unwrap();
+        let a = Pose::new(0.0, 2.0, std::f64::consts::PI).unwrap();
+        let b = Pose::new(0.0, 2.0, -std::f64::consts::PI).unwrap();
+        let ca = from_poses(&s, &a, None, None, Select::Rotation).unwrap();
+        let cb = from_poses(&s, &b, None, None, Select::Rotation).unwrap();
+        assert_eq!(ca, cb);
+    }
+
+    #[test]
+    fn mirror_ties_go_to_the_left_turn() {
+        // Symmetric about the x-axis: both mirror images tie on every measure.
+        let s = Pose::new(0.0, 0.0, 0.0).unwrap();
+        let g = Pose::new(1.0, 0.0, std::f64::consts::PI).unwrap();
+        let c = from_poses(&s, &g, None, None, Select::Rotation).unwrap();
+        assert!(c.turning().0 > 0.0);
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        let z = C::new(0.0, 0.0);
+        let one = C::new(1.0, 0.0);
+        assert!(hermite_all(z, z, one, one).is_err());
+        assert!(hermite_all(z, one, z, one).is_err());
+        assert!(hermite_all(z, one, one, z).is_err());
+        assert!(hermite_all(C::new(f64::NAN, 0.0), one, one, one).is_err());
+        let s = Pose::new(0.0, 0.0, 0.0).unwrap();
+        let g = Pose::new(1.0, 0.0, 0.0).unwrap();
+        assert!(from_poses(&s, &g, Some(-1.0), None, Select::Rotation).is_err());
+        assert!(from_poses(&s, &g, Some(f64::INFINITY), None, Select::Rotation).is_err());
+        assert!(Pose::new(0.0, f64::NAN, 0.0).is_err());
+    }
+}

@@ -1,0 +1,24 @@
+//! phfast-core: planar Pythagorean-hodograph (PH) quintics with exact metrics.
+//!
+//! One representation runs through the crate: a curve is `(p0, w0, w1, w2)`,
+//! its start point and the Bernstein coefficients of the complex quadratic
+//! generator `w(t)`, whose square is the hodograph `r'(t) = w(t)^2`
+//! (Farouki & Neff 1995). Control points, speed, arc length, curvature,
+//! bending energy and rotation index all derive from it, in closed form or by
+//! certified root finding. Units: lengths in metres, angles in radians,
+//! curvature in 1/m, bending energy in 1/m.
+
+pub mod batch;
+pub mod error;
+pub mod hermite;
+pub mod poly;
+pub mod quadrature;
+pub mod quintic;
+
+pub use error::{PhError, PhResult};
+pub use hermite::{from_poses, hermite_all, hermite_select, Pose, Select};
+pub use nalgebra::Complex;
+pub use quintic::PlanarPH;
+
+/// Complex number `x + i y` used for points and vectors of the plane.
+pub type C = Complex<f64>;

@@ -1,0 +1,271 @@
+//! Real polynomials in power form and their real roots on an interval.
+//!
+//! Roots are isolated by the derivative chain: between two consecutive real
+//! roots of `p'` the polynomial `p` is monotone, so it has at most one root
+//! there, found by a safeguarded Newton iteration (bisection whenever Newton
+//! leaves the bracket). This is exact up to floating point: no sampling, no
+//! missed roots of odd multiplicity. Even-multiplicity roots are reported when
+//! the polynomial touches zero at a critical point (|p| below a tolerance
+//! scaled by the coefficients).
+
+/// Highest degree handled (clearance against circles needs degree 9).
+pub const MAX_DEGREE: usize = 12;
+
+/// Roots found in an interval, sorted ascending, without duplicates.
+#[derive(Debug, Clone, Copy)]
+pub struct Roots {
+    vals: [f64; MAX_DEGREE],
+    len: usize,
+}
+
+impl Roots {
+    pub const fn new() -> Self {
+        Roots { vals: [0.0; MAX_DEGREE], len: 0 }
+    }
+    pub fn as_slice(&self) -> &[f64] {
+        &self.vals[..self.len]
+    }
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    fn push(&mut self, x: f64) {
+        // Sorted insertion happens naturally (intervals are visited left to
+        // right); only guard against a root found twice at a shared end point.
+        if self.len > 0 && (x - self.vals[self.len - 1]).abs() <= 4.0 * f64::EPSILON * (1.0 + x.abs()) {
+            return;
+        }
+        if self.len < MAX_DEGREE {
+            self.vals[self.len] = x;
+            self.len += 1;
+        }
+    }
+}
+
+impl Default for Roots {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Evaluates `c[0] + c[1] x + ... ` by Horner's rule.
+#[inline]
+pub fn eval(c: &[f64], x: f64) -> f64 {
+    let mut acc = 0.0;
+    for &ci in c.iter().rev() {
+        acc = acc * x + ci;
+    }
+    acc
+}
+
+/// Value and first derivative at `x`.
+#[inline]
+pub fn eval_with_derivative(c: &[f64], x: f64) -> (f64, f64) {
+    let mut p = 0.0;
+    let mut dp = 0.0;
+    for &ci in c.iter().rev() {
+        dp = dp * x + p;
+        p = p * x + ci;
+    }
+    (p, dp)
+}
+
+/// Effective degree: drops leading coefficients that cannot change the
+/// polynomial by more than round-off on an interval of half-width `reach`.
+fn effective_degree(c: &[f64], reach: f64) -> Option<usize> {
+    let scale = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return None; // identically zero
+    }
+    let mut n = c.len() - 1;
+    while n > 0 && c[n].abs() * reach.powi(n as i32) <= 1e-15 * scale {
+        n -= 1;
+    }
+    Some(n)
+}
+
+/// Real roots of `c` (power form, lowest degree first) in the closed
+/// interval `[lo, hi]`. An identically zero polynomial has no isolated roots
+/// and yields an empty list.
+pub fn roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
+    if c.is_empty() || !(lo <= hi) {
+        return Roots::new();
+    }
+    let reach = lo.abs().max(hi.abs()).max(1.0);
+    let Some(n) = effective_degree(c, reach) else { return Roots::new() };
+    assert!(n <= MAX_DEGREE, "polynomial degree above MAX_DEGREE");
+    if n == 0 {
+        return Roots::new();
+    }
+    let p = &c[..=n];
+    let crit = if n == 1 { Roots::new() } else { critical_points(p, lo, hi, n) };
+    roots_between(p, lo, hi, &crit)
+}
+
+/// Interior roots of `p'` in (lo, hi): the monotonicity breakpoints of `p`.
+fn critical_points(p: &[f64], lo: f64, hi: f64, n: usize) -> Roots {
+    let mut d = [0.0f64; MAX_DEGREE + 1];
+    for j in 0..n {
+        d[j] = p[j + 1] * (j + 1) as f64;
+    }
+    let mut r = Roots::new();
+    for x in roots_in(&d[..n], lo, hi).as_slice() {
+        if *x > lo && *x < hi {
+            r.push(*x);
+        }
+    }
+    r
+}
+
+/// Roots of `p` in [lo, hi] given its interior breakpoints `crit` (sorted),
+/// between which `p` is monotone. Roots exactly at `lo`/`hi` and double
+/// roots at breakpoints (|p| within round-off of zero) are included.
+fn roots_between(p: &[f64], lo: f64, hi: f64, crit: &Roots) -> Roots {
+    let mut out = Roots::new();
+    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let touch_tol = 64.0 * f64::EPSILON * scale;
+    let mut a = lo;
+    let mut fa = eval(p, a);
+    if fa == 0.0 {
+        out.push(a);
+    }
+    let n_int = crit.len() + 1;
+    for i in 0..n_int {
+        let b = if i < crit.len() { crit.as_slice()[i] } else { hi };
+        let fb = eval(p, b);
+        if (fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0) {
+            out.push(refine(p, a, b, fa));
+        } else if fb == 0.0 || (i < crit.len() && fb.abs() <= touch_tol) {
+            // A double root (p touches zero at a critical point).
+            out.push(b);
+        }
+        a = b;
+        fa = fb;
+    }
+    out
+}
+
+/// The unique root of the monotone `p` in (a, b), where `p(a)` and `p(b)`
+/// have opposite signs: Newton steps kept inside a shrinking bracket.
+fn refine(p: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
+    let rising = fa < 0.0;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..200 {
+        let (f, df) = eval_with_derivative(p, x);
+        if f == 0.0 {
+            return x;
+        }
+        if (f < 0.0) == rising {
+            a = x;
+        } else {
+            b = x;
+        }
+        let newton = x - f / df;
+        let next = if df != 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
+        if (next - x).abs() <= 2.0 * f64::EPSILON * x.abs().max(1e-300) || b - a <= 2.0 * f64::EPSILON * x.abs().max(1e-300) {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn from_roots(rs: &[f64]) -> Vec<f64> {
+        let mut c = vec![1.0];
+        for &r in rs {
+            let mut n = vec![0.0; c.len() + 1];
+            for (i, &ci) in c.iter().enumerate() {
+                n[i] -= r * ci;
+                n[i + 1] += ci;
+            }
+            c = n;
+        }
+        c
+    }
+
+    #[test]
+    fn finds_simple_roots_of_known_polynomials() {
+        let rs = [0.05, 0.3, 0.31, 0.7, 0.99];
+        let c = from_roots(&rs);
+        let got = roots_in(&c, 0.0, 1.0);
+        assert_eq!(got.len(), 5, "{:?}", got.as_slice());
+        for (g, r) in got.as_slice().iter().zip(rs.iter()) {
+            assert!((g - r).abs() < 1e-12, "{g} vs {r}");
+        }
+    }
+
+    #[test]
+    fn ignores_roots_outside_and_complex_roots() {
+        // (x^2 + 1)(x - 2)(x - 0.5)
+        let c = from_roots(&[2.0, 0.5]);
+        let mut q = vec![0.0; c.len() + 2];
+        for (i, &ci) in c.iter().enumerate() {
+            q[i] += ci;
+            q[i + 2] += ci;
+        }
+        let got = roots_in(&q, 0.0, 1.0);
+        assert_eq!(got.as_slice().len(), 1);
+        assert!((got.as_slice()[0] - 0.5).abs() < 1e-14);
+    }
+
+    #[test]
+    fn end_point_and_double_roots() {
+        let c = from_roots(&[0.0, 1.0]);
+        let got = roots_in(&c, 0.0, 1.0);
+        assert_eq!(got.as_slice(), &[0.0, 1.0]);
+        let d = from_roots(&[0.25, 0.25]);
+        let got = roots_in(&d, 0.0, 1.0);
+        assert_eq!(got.len(), 1);
+        assert!((got.as_slice()[0] - 0.25).abs() < 1e-7);
+    }
+
+    #[test]
+    fn brute_force_agreement_on_random_polynomials() {
+        // Deterministic LCG so the test is reproducible.
+        let mut s: u64 = 12345;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let deg = 1 + ((rnd().abs() * 9.0) as usize).min(8);
+            let c: Vec<f64> = (0..=deg).map(|_| rnd()).collect();
+            let got = roots_in(&c, 0.0, 1.0);
+            // Count sign changes on a fine grid: every one must hold a root.
+            let m = 20000;
+            let mut prev = eval(&c, 0.0);
+            let mut changes = 0;
+            for i in 1..=m {
+                let x = i as f64 / m as f64;
+                let v = eval(&c, x);
+                if (prev < 0.0 && v > 0.0) || (prev > 0.0 && v < 0.0) {
+                    changes += 1;
+                    let lo = (i - 1) as f64 / m as f64;
+                    assert!(
+                        got.as_slice().iter().any(|r| *r >= lo - 1e-9 && *r <= x + 1e-9),
+                        "missed root in [{lo}, {x}] of {c:?}: {:?}",
+                        got.as_slice()
+                    );
+                }
+                prev = v;
+            }
+            assert!(got.len() >= changes);
+            for r in got.as_slice() {
+                let scale: f64 = c.iter().map(|v| v.abs()).sum();
+                assert!(eval(&c, *r).abs() <= 1e-10 * scale, "not a root: {r} of {c:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn zero_polynomial_has_no_isolated_roots() {
+        assert!(roots_in(&[0.0, 0.0, 0.0], 0.0, 1.0).is_empty());
+        assert!(roots_in(&[1.0], 0.0, 1.0).is_empty());
+    }
+}

@@ -1,0 +1,499 @@
+//! The planar PH quintic `(p0, w0, w1, w2)` and its exact metrics.
+//!
+//! With `w(t) = w0 (1-t)^2 + 2 w1 (1-t) t + w2 t^2` (complex, Bernstein form)
+//! the hodograph is `r'(t) = w(t)^2`, the parametric speed is
+//! `sigma(t) = |w(t)|^2` (a real quartic), and
+//! `kappa(t) = 2 Im(conj(w) w') / |w|^4` (signed, positive = turning left).
+//! In power form `w = a0 + a1 t + a2 t^2` these become small real
+//! polynomials, from which every metric follows exactly:
+//! - arc length: the integral of the quartic `sigma`;
+//! - max |kappa|: `kappa' = 2 (N' D - 2 N D') / D^3` with `N = Im(conj w w')`
+//!   (degree <= 2) and `D = |w|^2` (degree 4), so its critical points are the
+//!   real roots of a quintic — found exactly, not sampled;
+//! - rotation: `kappa ds = d(arg r') = 2 d(arg w)`; between the roots of `N`
+//!   the turning is monotone, so `integral |kappa| ds` is a sum of argument
+//!   increments;
+//! - bending energy `integral kappa^2 ds = integral 4 N^2 / D^3 dt`: adaptive
+//!   Gauss–Kronrod to a relative 1e-13 (estimated error returned).
+
+use crate::error::{check_finite, invalid, PhResult};
+use crate::poly;
+use crate::quadrature;
+use crate::C;
+use std::f64::consts::PI;
+
+/// Relative tolerance of the bending-energy quadrature.
+pub const ENERGY_REL_TOL: f64 = 1e-13;
+
+/// Below this ratio `min |w| / max |w_k|` a curve counts as singular: its
+/// parametric speed (nearly) vanishes and curvature is unbounded there.
+pub const SINGULAR_RATIO: f64 = 1e-9;
+
+/// A planar Pythagorean-hodograph quintic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarPH {
+    /// Start point `r(0)`.
+    pub p0: C,
+    /// Bernstein coefficients of the generator `w(t)`.
+    pub w: [C; 3],
+}
+
+/// Power-form data derived once per evaluation burst.
+#[derive(Debug, Clone, Copy)]
+pub struct Derived {
+    /// `w(t) = a[0] + a[1] t + a[2] t^2`.
+    pub a: [C; 3],
+    /// `Im(conj w w')` (degree <= 2), lowest first.
+    pub n: [f64; 3],
+    /// `|w|^2` (degree 4), lowest first.
+    pub d: [f64; 5],
+}
+
+impl PlanarPH {
+    /// Builds a curve, rejecting non-finite data and a generator that is
+    /// identically zero (a degenerate, zero-length curve).
+    pub fn new(p0: C, w: [C; 3]) -> PhResult<Self> {
+        check_finite("p0.x", p0.re)?;
+        check_finite("p0.y", p0.im)?;
+        for (k, wk) in w.iter().enumerate() {
+            check_finite(&format!("w{k}.real"), wk.re)?;
+            check_finite(&format!("w{k}.imag"), wk.im)?;
+        }
+        if w.iter().all(|z| z.norm_sqr() == 0.0) {
+            return invalid("w must not be identically zero (the curve would be a point)");
+        }
+        Ok(PlanarPH { p0, w })
+    }
+
+    pub fn derived(&self) -> Derived {
+        let [w0, w1, w2] = self.w;
+        let a = [w0, (w1 - w0) * 2.0, w0 - w1 * 2.0 + w2];
+        let im = |u: C, v: C| (u.conj() * v).im;
+        let re = |u: C, v: C| (u.conj() * v).re;
+        let n = [im(a[0], a[1]), 2.0 * im(a[0], a[2]), im(a[1], a[2])];
+        let d = [
+            a[0].norm_sqr(),
+            2.0 * re(a[0], a[1]),
+            a[1].norm_sqr() + 2.0 * re(a[0], a[2]),
+            2.0 * re(a[1], a[2]),
+            a[2].norm_sqr(),
+        ];
+        Derived { a, n, d }
+    }
+
+    /// The six Bézier control points (Farouki & Neff).
+    pub fn control_points(&self) -> [C; 6] {
+        let [w0, w1, w2] = self.w;
+        let p1 = self.p0 + w0 * w0 / 5.0;
+        let p2 = p1 + w0 * w1 / 5.0;
+        let p3 = p2 + (w1 * w1 * 2.0 + w0 * w2) / 15.0;
+        let p4 = p3 + w1 * w2 / 5.0;
+        let p5 = p4 + w2 * w2 / 5.0;
+        [self.p0, p1, p2, p3, p4, p5]
+    }
+
+    /// Power-form coefficients `c[k]` of `r(t) = sum c[k] t^k` (k = 0..5).
+    pub fn power_coefficients(&self) -> [C; 6] {
+        let [a0, a1, a2] = self.derived().a;
+        // r' = w^2 = h0 + h1 t + h2 t^2 + h3 t^3 + h4 t^4
+        let h = [a0 * a0, a0 * a1 * 2.0, a1 * a1 + a0 * a2 * 2.0, a1 * a2 * 2.0, a2 * a2];
+        [self.p0, h[0], h[1] / 2.0, h[2] / 3.0, h[3] / 4.0, h[4] / 5.0]
+    }
+
+    /// End point `r(1)`.
+    pub fn end_point(&self) -> C {
+        self.control_points()[5]
+    }
+
+    /// Generator value `w(t)`.
+    #[inline]
+    pub fn w_at(&self, t: f64) -> C {
+        let s = 1.0 - t;
+        self.w[0] * (s * s) + self.w[1] * (2.0 * s * t) + self.w[2] * (t * t)
+    }
+
+    /// Point `r(t)` by de Casteljau on the control points (stable on [0, 1]).
+    pub fn point(&self, t: f64) -> C {
+        let mut q = self.control_points();
+        for r in (1..6).rev() {
+            for i in 0..r {
+                q[i] = q[i] + (q[i + 1] - q[i]) * t;
+            }
+        }
+        q[0]
+    }
+
+    /// Derivative of order `k` at `t` (order 0 is the point). Orders above 5
+    /// are identically zero.
+    pub fn derivative(&self, t: f64, order: usize) -> C {
+        match order {
+            0 => self.point(t),
+            1 => {
+                let w = self.w_at(t);
+                w * w
+            }
+            k if k > 5 => C::new(0.0, 0.0),
+            k => {
+                let c = self.power_coefficients();
+                // d^k/dt^k of sum c_j t^j = sum_{j>=k} c_j j!/(j-k)! t^(j-k)
+                let mut acc = C::new(0.0, 0.0);
+                for j in (k..6).rev() {
+                    let mut f = 1.0;
+                    for m in (j - k + 1)..=j {
+                        f *= m as f64;
+                    }
+                    acc = acc * t + c[j] * f;
+                }
+                acc
+            }
+        }
+    }
+
+    /// Parametric speed `sigma(t) = |r'(t)| = |w(t)|^2` (metres per unit t).
+    #[inline]
+    pub fn speed(&self, t: f64) -> f64 {
+        self.w_at(t).norm_sqr()
+    }
+
+    /// Unit tangent at `t`; at a stationary point (w = 0) the limit direction
+    /// `w'^2 / |w'|^2` is used.
+    pub fn tangent(&self, t: f64) -> C {
+        let w = self.w_at(t);
+        let h = w * w;
+        let m = h.norm();
+        if m > 0.0 {
+            h / m
+        } else {
+            let da = self.derived().a;
+            let dw = da[1] + da[2] * (2.0 * t);
+            let g = dw * dw;
+            if g.norm() > 0.0 {
+                g / g.norm()
+            } else {
+                C::new(1.0, 0.0)
+            }
+        }
+    }
+
+    /// Unit normal: the tangent rotated by +90 degrees (to the left).
+    pub fn normal(&self, t: f64) -> C {
+        let u = self.tangent(t);
+        C::new(-u.im, u.re)
+    }
+
+    /// Signed curvature (1/m). At a stationary point (w = 0) the curvature is
+    /// unbounded and `+inf` is returned (never NaN).
+    pub fn curvature(&self, t: f64) -> f64 {
+        curvature_from(&self.derived(), t)
+    }
+
+    /// Exact total arc length (m): the integral of the quartic speed.
+    pub fn length(&self) -> f64 {
+        let [w0, w1, w2] = self.w;
+        let s0 = w0.norm_sqr();
+        let s1 = (w0.conj() * w1).re;
+        let s2 = (2.0 * w1.norm_sqr() + (w0.conj() * w2).re) / 3.0;
+        let s3 = (w1.conj() * w2).re;
+        let s4 = w2.norm_sqr();
+        (s0 + s1 + s2 + s3 + s4) / 5.0
+    }
+
+    /// Arc length from 0 to `t` (m), exact.
+    pub fn arc_length(&self, t: f64) -> f64 {
+        let d = self.derived().d;
+        arc_length_from(&d, t)
+    }
+
+    /// Inverse of `arc_length`: the parameter where the arc length is `s`.
+    /// Safeguarded Newton inside a bracket (the speed may vanish, so pure
+    /// Newton is not enough). `s` is clamped to [0, length].
+    pub fn param_at_length(&self, s: f64) -> f64 {
+        let d = self.derived().d;
+        param_at_length_from(&d, self.length(), s)
+    }
+
+    /// Exact maximum of |kappa| and a parameter where it is attained.
+    pub fn max_curvature(&self) -> (f64, f64) {
+        max_abs_curvature(&self.derived())
+    }
+
+    /// Signed total turning `integral kappa ds` (radians) and the absolute
+    /// rotation index `(1/2pi) integral |kappa| ds`.
+    pub fn turning(&self) -> (f64, f64) {
+        turning_from(self, &self.derived())
+    }
+
+    /// Absolute rotation index `(1/2pi) integral |kappa| ds`.
+    pub fn rotation_index(&self) -> f64 {
+        self.turning().1
+    }
+
+    /// `min |w(t)|` over [0, 1] relative to the largest `|w_k|`: 0 for a
+    /// curve through a stationary point, near 1 for a well-spread one.
+    pub fn regularity(&self) -> f64 {
+        let der = self.derived();
+        let scale = self.w.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        let d = der.d;
+        // Minimum of the quartic |w|^2: end points and interior critical points.
+        let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
+        let mut m = poly::eval(&d, 0.0).min(poly::eval(&d, 1.0));
+        for &t in poly::roots_in(&dd, 0.0, 1.0).as_slice() {
+            m = m.min(poly::eval(&d, t));
+        }
+        m.max(0.0).sqrt() / scale
+    }
+
+    /// True when `w` has no zero on [0, 1] (speed bounded away from 0).
+    pub fn is_regular(&self) -> bool {
+        self.regularity() > SINGULAR_RATIO
+    }
+
+    /// Bending energy `integral kappa^2 ds` (1/m) with its error bound.
+    /// Singular curves have infinite energy unless they are straight
+    /// (`Im(conj w w') == 0` identically), which have zero.
+    pub fn bending_energy_with_error(&self) -> (f64, f64) {
+        let der = self.derived();
+        let n = der.n;
+        let nscale = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let dscale = der.d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if nscale <= 1e-15 * dscale * 1.0 {
+            return (0.0, 0.0);
+        }
+        if !self.is_regular() {
+            return (f64::INFINITY, 0.0);
+        }
+        let f = |t: f64| {
+            let nt = poly::eval(&n, t);
+            let dt = poly::eval(&der.d, t);
+            4.0 * nt * nt / (dt * dt * dt)
+        };
+        let r = quadrature::integrate(f, 0.0, 1.0, ENERGY_REL_TOL, 0.0, 4096);
+        (r.value, r.error_bound)
+    }
+
+    /// Bending energy `integral kappa^2 ds` (1/m).
+    pub fn bending_energy(&self) -> f64 {
+        self.bending_energy_with_error().0
+    }
+
+    /// Applies `z -> scale * e^{i angle} z + shift` (a similarity).
+    pub fn transformed(&self, rot_scale: C, shift: C) -> PlanarPH {
+        // r' = w^2 scales by rot_scale, so w scales by its square root.
+        let root = rot_scale.sqrt();
+        PlanarPH { p0: rot_scale * self.p0 + shift, w: [root * self.w[0], root * self.w[1], root * self.w[2]] }
+    }
+
+    /// The same curve traversed backwards: `r(1 - t)`.
+    pub fn reversed(&self) -> PlanarPH {
+        // r'(1-t) reversed = -w(1-t)^2 = (i w(1-t))^2
+        let i = C::new(0.0, 1.0);
+        PlanarPH { p0: self.end_point(), w: [i * self.w[2], i * self.w[1], i * self.w[0]] }
+    }
+}
+
+pub(crate) fn curvature_from(der: &Derived, t: f64) -> f64 {
+    let dt = poly::eval(&der.d, t);
+    let nt = poly::eval(&der.n, t);
+    if dt > 0.0 {
+        2.0 * nt / (dt * dt)
+    } else {
+        f64::INFINITY
+    }
+}
+
+fn arc_length_from(d: &[f64; 5], t: f64) -> f64 {
+    let c = [0.0, d[0], d[1] / 2.0, d[2] / 3.0, d[3] / 4.0, d[4] / 5.0];
+    poly::eval(&c, t)
+}
+
+fn param_at_length_from(d: &[f64; 5], total: f64, s: f64) -> f64 {
+    if s <= 0.0 {
+        return 0.0;
+    }
+    if s >= total {
+        return 1.0;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut t = s / total;
+    for _ in 0..100 {
+        let f = arc_length_from(d, t) - s;
+        if f > 0.0 {
+            hi = t;
+        } else {
+            lo = t;
+        }
+        let sp = poly::eval(d, t);
+        let newton = if sp > 0.0 { t - f / sp } else { f64::NAN };
+        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if (next - t).abs() <= 4.0 * f64::EPSILON || hi - lo <= 4.0 * f64::EPSILON {
+            return next;
+        }
+        t = next;
+    }
+    t
+}
+
+fn max_abs_curvature(der: &Derived) -> (f64, f64) {
+    let n = der.n;
+    let d = der.d;
+    // M = N' D - 2 N D'  (degree <= 5)
+    let dn = [n[1], 2.0 * n[2]];
+    let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
+    let mut m = [0.0f64; 6];
+    for (i, &a) in dn.iter().enumerate() {
+        for (j, &b) in d.iter().enumerate() {
+            m[i + j] += a * b;
+        }
+    }
+    for (i, &a) in n.iter().enumerate() {
+        for (j, &b) in dd.iter().enumerate() {
+            m[i + j] -= 2.0 * a * b;
+        }
+    }
+    let mut best = (curvature_from(der, 0.0).abs(), 0.0);
+    let k1 = curvature_from(der, 1.0).abs();
+    if k1 > best.0 {
+        best = (k1, 1.0);
+    }
+    for &t in poly::roots_in(&m, 0.0, 1.0).as_slice() {
+        let k = curvature_from(der, t).abs();
+        if k > best.0 {
+            best = (k, t);
+        }
+    }
+    best
+}
+
+fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
+    // Breakpoints: interior roots of N, where kappa changes sign.
+    let mut breaks = [0.0f64; 4];
+    let mut nb = 0;
+    breaks[nb] = 0.0;
+    nb += 1;
+    for &t in poly::roots_in(&der.n, 0.0, 1.0).as_slice() {
+        if t > 0.0 && t < 1.0 {
+            breaks[nb] = t;
+            nb += 1;
+        }
+    }
+    breaks[nb] = 1.0;
+    nb += 1;
+    let mut signed = 0.0;
+    let mut absolute = 0.0;
+    for k in 0..nb - 1 {
+        let (a, b) = (breaks[k], breaks[k + 1]);
+        let sign = poly::eval(&der.n, 0.5 * (a + b));
+        let wa = c.w_at(a);
+        let wb = c.w_at(b);
+        let z = wb * wa.conj();
+        let mut delta = z.im.atan2(z.re); // increment of arg w, mod 2pi
+        // arg w is monotone on the piece with the sign of N, and a parabolic
+        // arc subtends less than 2pi, so the true increment is fixed by sign.
+        let tol = 1e-12;
+        if sign > 0.0 && delta < -tol {
+            delta += 2.0 * PI;
+        } else if sign < 0.0 && delta > tol {
+            delta -= 2.0 * PI;
+        }
+        signed += 2.0 * delta;
+        absolute += 2.0 * delta.abs();
+    }
+    (signed, absolute / (2.0 * PI))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> PlanarPH {
+        PlanarPH::new(C::new(0.3, -0.2), [C::new(1.0, 0.5), C::new(0.2, 1.3), C::new(-0.7, 0.9)]).unwrap()
+    }
+
+    #[test]
+    fn control_points_match_power_form() {
+        let c = sample();
+        let pc = c.power_coefficients();
+        for i in 0..=10 {
+            let t = i as f64 / 10.0;
+            let mut p = C::new(0.0, 0.0);
+            for k in (0..6).rev() {
+                p = p * t + pc[k];
+            }
+            assert!((p - c.point(t)).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn length_equals_quadrature_of_speed() {
+        let c = sample();
+        let q = quadrature::integrate(|t| c.speed(t), 0.0, 1.0, 1e-15, 0.0, 100);
+        assert!((q.value - c.length()).abs() < 1e-13 * c.length());
+        assert!((c.arc_length(1.0) - c.length()).abs() < 1e-13);
+    }
+
+    #[test]
+    fn param_at_length_inverts_arc_length() {
+        let c = sample();
+        for i in 0..=20 {
+            let t = i as f64 / 20.0;
+            let s = c.arc_length(t);
+            assert!((c.param_at_length(s) - t).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn curvature_matches_finite_differences() {
+        let c = sample();
+        for i in 1..10 {
+            let t = i as f64 / 10.0;
+            let d1 = c.derivative(t, 1);
+            let d2 = c.derivative(t, 2);
+            let k = (d1.conj() * d2).im / d1.norm().powi(3);
+            assert!((k - c.curvature(t)).abs() < 1e-10 * (1.0 + k.abs()));
+        }
+    }
+
+    #[test]
+    fn max_curvature_beats_dense_sampling() {
+        let c = sample();
+        let (kmax, tmax) = c.max_curvature();
+        let mut dense: f64 = 0.0;
+        for i in 0..=100_000 {
+            dense = dense.max(c.curvature(i as f64 / 100_000.0).abs());
+        }
+        assert!(kmax >= dense * (1.0 - 1e-12));
+        assert!(kmax <= dense * (1.0 + 1e-6));
+        assert!((c.curvature(tmax).abs() - kmax).abs() < 1e-12 * kmax);
+    }
+
+    #[test]
+    fn rotation_index_matches_quadrature() {
+        let c = sample();
+        let der = c.derived();
+        let q = quadrature::integrate(|t| curvature_from(&der, t).abs() * c.speed(t), 0.0, 1.0, 1e-13, 0.0, 4000);
+        assert!((q.value / (2.0 * PI) - c.rotation_index()).abs() < 1e-9);
+        let qs = quadrature::integrate(|t| curvature_from(&der, t) * c.speed(t), 0.0, 1.0, 1e-13, 0.0, 4000);
+        assert!((qs.value - c.turning().0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn reversed_traces_the_same_points() {
+        let c = sample();
+        let r = c.reversed();
+        for i in 0..=10 {
+            let t = i as f64 / 10.0;
+            assert!((c.point(t) - r.point(1.0 - t)).norm() < 1e-13);
+        }
+        assert!((c.length() - r.length()).abs() < 1e-13);
+    }
+
+    #[test]
+    fn stationary_point_is_singular_and_never_nan() {
+        // w(t) = 1 - 2t: zero at t = 1/2, straight line with a stop.
+        let c = PlanarPH::new(C::new(0.0, 0.0), [C::new(1.0, 0.0), C::new(0.0, 0.0), C::new(-1.0, 0.0)]).unwrap();
+        assert!(!c.is_regular());
+        assert_eq!(c.curvature(0.5), f64::INFINITY);
+        assert_eq!(c.bending_energy(), 0.0);
+        assert!(!c.max_curvature().0.is_nan());
+    }
+}
