@@ -291,7 +291,7 @@ impl PlanarPH {
     }
 }
 
-pub(crate) fn curvature_from(der: &Derived, t: f64) -> f64 {
+pub fn curvature_from(der: &Derived, t: f64) -> f64 {
     let dt = poly::eval(&der.d, t);
     let nt = poly::eval(&der.n, t);
     if dt > 0.0 {

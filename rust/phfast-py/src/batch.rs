@@ -1,0 +1,248 @@
+//! `phfast.QuinticBatch` and the batch constructors. All work runs with the
+//! GIL released; metrics are computed on first access and cached.
+
+use crate::convert;
+use crate::errors::{core, guarded, invalid_input};
+use crate::quintic::PyQuintic;
+use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
+use phfast_core::batch::{self, Magnitudes};
+use phfast_core::{PlanarPH, Pose, Select, C};
+use pyo3::prelude::*;
+use std::sync::OnceLock;
+
+/// N planar PH quintics with array-valued metrics (structure of arrays).
+///
+/// Metric properties return float64 arrays of shape ``(N,)``; they are
+/// computed in parallel without the GIL on first access and cached.
+#[pyclass(name = "QuinticBatch", module = "phfast", frozen)]
+pub struct PyBatch {
+    curves: Vec<PlanarPH>,
+    lengths: OnceLock<Vec<f64>>,
+    energies: OnceLock<Vec<f64>>,
+    kappas: OnceLock<Vec<(f64, f64)>>,
+    rotations: OnceLock<Vec<f64>>,
+}
+
+impl PyBatch {
+    pub fn new(curves: Vec<PlanarPH>) -> Self {
+        PyBatch {
+            curves,
+            lengths: OnceLock::new(),
+            energies: OnceLock::new(),
+            kappas: OnceLock::new(),
+            rotations: OnceLock::new(),
+        }
+    }
+
+    fn cached<'a, T: Send + Sync>(
+        &'a self,
+        py: Python<'_>,
+        cell: &'a OnceLock<T>,
+        f: impl FnOnce(&[PlanarPH]) -> T + Send,
+    ) -> PyResult<&'a T> {
+        if let Some(v) = cell.get() {
+            return Ok(v);
+        }
+        let curves = &self.curves;
+        let v = py.detach(|| guarded(|| f(curves)))?;
+        Ok(cell.get_or_init(|| v))
+    }
+}
+
+#[pymethods]
+impl PyBatch {
+    fn __len__(&self) -> usize {
+        self.curves.len()
+    }
+
+    fn __getitem__(&self, index: isize) -> PyResult<PyQuintic> {
+        let n = self.curves.len() as isize;
+        let i = if index < 0 { index + n } else { index };
+        if i < 0 || i >= n {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "index {index} out of range for a batch of {n}"
+            )));
+        }
+        Ok(PyQuintic::wrap(self.curves[i as usize]))
+    }
+
+    /// Exact arc lengths ``(N,)`` (m).
+    #[getter]
+    fn length<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = self.cached(py, &self.lengths, batch::lengths)?;
+        Ok(PyArray1::from_slice(py, v))
+    }
+
+    /// Bending energies ``(N,)`` (1/m).
+    #[getter]
+    fn bending_energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = self.cached(py, &self.energies, batch::bending_energies)?;
+        Ok(PyArray1::from_slice(py, v))
+    }
+
+    /// Exact maxima of ``|kappa|`` ``(N,)`` (1/m).
+    #[getter]
+    fn max_curvature<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = self.cached(py, &self.kappas, batch::max_curvatures)?;
+        Ok(PyArray1::from_iter(py, v.iter().map(|p| p.0)))
+    }
+
+    /// Parameters where ``|kappa|`` is maximal ``(N,)``.
+    #[getter]
+    fn max_curvature_param<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = self.cached(py, &self.kappas, batch::max_curvatures)?;
+        Ok(PyArray1::from_iter(py, v.iter().map(|p| p.1)))
+    }
+
+    /// Absolute rotation indices ``(N,)`` (turns).
+    #[getter]
+    fn rotation_index<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let v = self.cached(py, &self.rotations, batch::rotation_indices)?;
+        Ok(PyArray1::from_slice(py, v))
+    }
+
+    /// Control points ``(N, 6, 2)`` (m).
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let curves = &self.curves;
+        let flat = py.detach(|| {
+            let mut out = vec![0.0; curves.len() * 12];
+            batch::fill_chunks(&mut out, 12, |i, row| {
+                for (k, z) in curves[i].control_points().iter().enumerate() {
+                    row[2 * k] = z.re;
+                    row[2 * k + 1] = z.im;
+                }
+            });
+            out
+        });
+        PyArray1::from_vec(py, flat).reshape([curves.len(), 6, 2])
+    }
+
+    /// Generator coefficients ``(N, 3)`` complex128.
+    #[getter]
+    fn w<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        let flat: Vec<Complex64> = self.curves.iter().flat_map(|c| c.w).collect();
+        PyArray1::from_vec(py, flat).reshape([self.curves.len(), 3])
+    }
+
+    /// Points of every curve at the parameters ``t`` (each in [0, 1]):
+    /// ``(N, M, 2)`` for ``t`` of shape ``(M,)``, ``(N, 2)`` for a float.
+    fn point<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (ts, scalar) = match convert::params(t, "t")? {
+            convert::Params::Scalar(v) => (vec![v], true),
+            convert::Params::Array(a) => {
+                if a.as_array().ndim() != 1 {
+                    return Err(invalid_input(format!("t must be a float or a 1-D array, got shape {:?}", a.as_array().shape())));
+                }
+                (a.as_array().iter().copied().collect(), false)
+            }
+        };
+        let (n, m) = (self.curves.len(), ts.len());
+        // Write straight into the numpy buffer, without the GIL.
+        let out = unsafe { PyArray3::<f64>::new(py, [n, m, 2], false) };
+        {
+            let mut rw = out.readwrite();
+            let slice = rw.as_slice_mut().map_err(|e| invalid_input(e.to_string()))?;
+            let curves = &self.curves;
+            py.detach(|| guarded(|| batch::sample_points(curves, &ts, slice)))?;
+        }
+        if scalar {
+            Ok(out.reshape([n, 2])?.into_any())
+        } else {
+            Ok(out.into_any())
+        }
+    }
+
+    /// The curves as a list of ``PHQuintic``.
+    fn to_list(&self) -> Vec<PyQuintic> {
+        self.curves.iter().map(|c| PyQuintic::wrap(*c)).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("QuinticBatch(n={})", self.curves.len())
+    }
+}
+
+fn select_or_default(select: Option<&Bound<'_, PyAny>>) -> PyResult<Select> {
+    match select {
+        Some(s) => convert::select(s),
+        None => Ok(Select::Rotation),
+    }
+}
+
+fn complex_rows(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<C>> {
+    Ok(convert::rows::<2>(obj, name)?.into_iter().map(|[x, y]| C::new(x, y)).collect())
+}
+
+/// Solves N Hermite problems at once: ``p0``, ``p5``, ``d0``, ``d1`` are
+/// ``(N, 2)`` arrays (m, and m per unit parameter). An empty batch gives an
+/// empty ``QuinticBatch``. A bad row raises ``InvalidInputError`` naming it.
+#[pyfunction]
+#[pyo3(signature = (p0, p5, d0, d1, select = None))]
+pub fn hermite_batch(
+    py: Python<'_>,
+    p0: &Bound<'_, PyAny>,
+    p5: &Bound<'_, PyAny>,
+    d0: &Bound<'_, PyAny>,
+    d1: &Bound<'_, PyAny>,
+    select: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyBatch> {
+    let sel = select_or_default(select)?;
+    let (p0, p5) = (complex_rows(p0, "p0")?, complex_rows(p5, "p5")?);
+    let (d0, d1) = (complex_rows(d0, "d0")?, complex_rows(d1, "d1")?);
+    let curves = py.detach(|| core(|| batch::hermite_batch(&p0, &p5, &d0, &d1, sel)))?;
+    Ok(PyBatch::new(curves))
+}
+
+fn magnitudes(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Result<f64, Vec<f64>>>> {
+    let Some(o) = obj else { return Ok(None) };
+    if o.is_none() {
+        return Ok(None);
+    }
+    let a = convert::array(o, name)?;
+    let v = a.as_array();
+    match v.ndim() {
+        0 => {
+            let x = *v.iter().next().unwrap_or(&f64::NAN);
+            Ok(Some(Ok(x)))
+        }
+        1 => Ok(Some(Err(v.iter().copied().collect()))),
+        _ => Err(invalid_input(format!("{name} must be None, a float or an (N,) array, got shape {:?}", v.shape()))),
+    }
+}
+
+fn as_mag(m: &Option<Result<f64, Vec<f64>>>) -> Magnitudes<'_> {
+    match m {
+        None => Magnitudes::Chord,
+        Some(Ok(v)) => Magnitudes::All(*v),
+        Some(Err(v)) => Magnitudes::PerRow(v),
+    }
+}
+
+/// Joins N pose pairs: ``starts`` and ``goals`` are ``(N, 3)`` arrays of
+/// ``x, y, heading`` (m, m, radians). ``k0``/``k1``: None (chord length), a
+/// float, or an ``(N,)`` array of tangent magnitudes.
+#[pyfunction]
+#[pyo3(signature = (starts, goals, k0 = None, k1 = None, select = None))]
+pub fn poses_batch(
+    py: Python<'_>,
+    starts: &Bound<'_, PyAny>,
+    goals: &Bound<'_, PyAny>,
+    k0: Option<&Bound<'_, PyAny>>,
+    k1: Option<&Bound<'_, PyAny>>,
+    select: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyBatch> {
+    let sel = select_or_default(select)?;
+    let to_poses = |rows: Vec<[f64; 3]>, name: &str| -> PyResult<Vec<Pose>> {
+        rows.into_iter()
+            .enumerate()
+            .map(|(i, [x, y, h])| Pose::new(x, y, h).map_err(|e| invalid_input(format!("{name}[{i}]: {e}"))))
+            .collect()
+    };
+    let s = to_poses(convert::rows::<3>(starts, "starts")?, "starts")?;
+    let g = to_poses(convert::rows::<3>(goals, "goals")?, "goals")?;
+    let m0 = magnitudes(k0, "k0")?;
+    let m1 = magnitudes(k1, "k1")?;
+    let curves = py.detach(|| core(|| batch::poses_batch(&s, &g, as_mag(&m0), as_mag(&m1), sel)))?;
+    Ok(PyBatch::new(curves))
+}

@@ -1,0 +1,192 @@
+//! Validation and conversion of Python inputs.
+//!
+//! `np.asarray(x, float)` would silently accept None, "1.5" and True; these
+//! converters accept only real numbers (Python int/float, numpy integer and
+//! floating scalars and arrays) and name the argument in every error.
+
+use crate::errors::{invalid_input, type_error};
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use phfast_core::{Pose, C};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString};
+
+use crate::pose::PyPose;
+
+fn describe(obj: &Bound<'_, PyAny>) -> String {
+    let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+    let r = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    let r = if r.len() > 60 { format!("{}...", &r[..60]) } else { r };
+    format!("{ty} {r}")
+}
+
+/// A real scalar (not bool, not str, not None), finite.
+pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let v = real_any(obj, name)?;
+    if !v.is_finite() {
+        return Err(invalid_input(format!("{name} must be finite, got {v}")));
+    }
+    Ok(v)
+}
+
+/// A real scalar that may be infinite or NaN (checked by the caller).
+fn real_any(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        return Ok(f.value()); // includes numpy.float64
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Err(type_error(format!("{name} must be a real number, got bool {}", describe(obj))));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj.extract::<f64>().map_err(|_| invalid_input(format!("{name} is an integer too large for float64")));
+    }
+    // numpy scalars other than float64 (float32, int64, ...): dtype kind i/u/f.
+    if let Ok(dtype) = obj.getattr("dtype") {
+        if obj.getattr("ndim").and_then(|n| n.extract::<usize>()).unwrap_or(1) == 0 {
+            let kind: String = dtype.getattr("kind")?.extract()?;
+            if matches!(kind.as_str(), "i" | "u" | "f") {
+                return obj.call_method0("__float__")?.extract::<f64>();
+            }
+        }
+    }
+    Err(type_error(format!("{name} must be a real number, got {}", describe(obj))))
+}
+
+/// Optional positive real (None allowed).
+pub fn opt_real(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<f64>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) => real(o, name).map(Some),
+    }
+}
+
+/// A point or vector: an `(x, y)` sequence, a length-2 array, or a complex.
+pub fn point(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<C> {
+    if let Ok(z) = obj.cast::<PyComplex>() {
+        let c = C::new(z.real(), z.imag());
+        if !(c.re.is_finite() && c.im.is_finite()) {
+            return Err(invalid_input(format!("{name} must be finite, got {}", describe(obj))));
+        }
+        return Ok(c);
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Err(type_error(format!("{name} must be an (x, y) pair, got {}", describe(obj))));
+    }
+    let a = array(obj, name)?;
+    let view = a.as_array();
+    if view.shape() != [2] {
+        return Err(invalid_input(format!("{name} must be an (x, y) pair, got shape {:?}", view.shape())));
+    }
+    let c = C::new(view[[0]], view[[1]]);
+    if !(c.re.is_finite() && c.im.is_finite()) {
+        return Err(invalid_input(format!("{name} must be finite, got ({}, {})", c.re, c.im)));
+    }
+    Ok(c)
+}
+
+/// A pose: a `phfast.Pose` or an `(x, y, heading)` sequence (radians).
+pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Pose> {
+    if let Ok(p) = obj.cast::<PyPose>() {
+        return Ok(p.get().0);
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Err(type_error(format!("{name} must be a Pose or (x, y, heading), got {}", describe(obj))));
+    }
+    let a = array(obj, name)?;
+    let v = a.as_array();
+    if v.shape() != [3] {
+        return Err(invalid_input(format!("{name} must be a Pose or (x, y, heading), got shape {:?}", v.shape())));
+    }
+    Pose::new(v[[0]], v[[1]], v[[2]]).map_err(|e| invalid_input(format!("{name}: {e}")))
+}
+
+/// Any array-like of real numbers as a float64 array (no copy when it
+/// already is one). Booleans, strings, objects and complex are refused.
+pub fn array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(a.readonly());
+    }
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let arr = np.call_method1("asarray", (obj,)).map_err(|_| {
+        type_error(format!("{name} must be an array of real numbers, got {}", describe(obj)))
+    })?;
+    let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "i" | "u" | "f") {
+        let dt = arr.getattr("dtype")?.str()?.to_string();
+        return Err(type_error(format!("{name} must be an array of real numbers, got dtype {dt} from {}", describe(obj))));
+    }
+    let f = arr.call_method1("astype", ("float64",))?;
+    Ok(f.cast_into::<PyArrayDyn<f64>>()?.readonly())
+}
+
+/// A `(N, k)` float64 array of finite values, as contiguous rows.
+pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f64; K]>> {
+    let a = array(obj, name)?;
+    let v = a.as_array();
+    if v.ndim() != 2 || v.shape()[1] != K {
+        return Err(invalid_input(format!("{name} must have shape (N, {K}), got {:?}", v.shape())));
+    }
+    let mut out = Vec::with_capacity(v.shape()[0]);
+    for (i, row) in v.outer_iter().enumerate() {
+        let mut r = [0.0; K];
+        for k in 0..K {
+            let x = row[k];
+            if !x.is_finite() {
+                return Err(invalid_input(format!("{name}[{i}, {k}] must be finite, got {x}")));
+            }
+            r[k] = x;
+        }
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// Parses the interpolant selector.
+pub fn select(obj: &Bound<'_, PyAny>) -> PyResult<phfast_core::Select> {
+    let s: String = obj
+        .extract()
+        .map_err(|_| type_error(format!("select must be 'rotation' or 'energy', got {}", describe(obj))))?;
+    match s.as_str() {
+        "rotation" => Ok(phfast_core::Select::Rotation),
+        "energy" => Ok(phfast_core::Select::Energy),
+        _ => Err(invalid_input(format!("select must be 'rotation' or 'energy', got {s:?}"))),
+    }
+}
+
+/// Curve parameters: finite and in [0, 1].
+pub fn check_params(ts: &[f64], name: &str) -> PyResult<()> {
+    for &t in ts {
+        if !(0.0..=1.0).contains(&t) {
+            return Err(invalid_input(format!("{name} must lie in [0, 1], got {t}")));
+        }
+    }
+    Ok(())
+}
+
+/// A scalar or an array of curve parameters in [0, 1]: `Ok(Left(t))` for a
+/// scalar, `Ok(Right(array))` otherwise.
+pub enum Params<'py> {
+    Scalar(f64),
+    Array(PyReadonlyArrayDyn<'py, f64>),
+}
+
+pub fn params<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Params<'py>> {
+    if obj.cast::<PyFloat>().is_ok() || (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) {
+        let t = real(obj, name)?;
+        check_params(&[t], name)?;
+        return Ok(Params::Scalar(t));
+    }
+    let a = array(obj, name)?;
+    if a.ndim() == 0 {
+        let t = a.as_array().iter().next().copied().unwrap_or(0.0);
+        check_params(&[t], name)?;
+        return Ok(Params::Scalar(t));
+    }
+    for &t in a.as_array().iter() {
+        if !(0.0..=1.0).contains(&t) {
+            return Err(invalid_input(format!("{name} must lie in [0, 1], got {t}")));
+        }
+    }
+    Ok(Params::Array(a))
+}

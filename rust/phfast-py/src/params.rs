@@ -1,0 +1,47 @@
+//! Evaluating a function of the curve parameter on a float or an array,
+//! returning the matching shape (points as `(..., 2)`).
+
+use crate::convert::{self, Params};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{IntoPyArray, PyArray1};
+use phfast_core::C;
+use pyo3::prelude::*;
+use pyo3::types::PyFloat;
+
+/// Scalar-valued `f(t)`: a float for a float, an array of t's shape otherwise.
+pub fn scalar<'py>(t: &Bound<'py, PyAny>, name: &str, f: impl Fn(f64) -> f64) -> PyResult<Bound<'py, PyAny>> {
+    let py = t.py();
+    match convert::params(t, name)? {
+        Params::Scalar(v) => Ok(PyFloat::new(py, f(v)).into_any()),
+        Params::Array(a) => {
+            let v = a.as_array();
+            let out: Vec<f64> = v.iter().map(|&x| f(x)).collect();
+            let arr = ArrayD::from_shape_vec(IxDyn(v.shape()), out).expect("shape matches");
+            Ok(arr.into_pyarray(py).into_any())
+        }
+    }
+}
+
+/// Vector-valued `f(t)`: shape `(2,)` for a float, `t.shape + (2,)` otherwise.
+pub fn vector<'py>(t: &Bound<'py, PyAny>, name: &str, f: impl Fn(f64) -> C) -> PyResult<Bound<'py, PyAny>> {
+    let py = t.py();
+    match convert::params(t, name)? {
+        Params::Scalar(v) => {
+            let z = f(v);
+            Ok(PyArray1::from_vec(py, vec![z.re, z.im]).into_any())
+        }
+        Params::Array(a) => {
+            let v = a.as_array();
+            let mut shape = v.shape().to_vec();
+            shape.push(2);
+            let mut out = Vec::with_capacity(2 * v.len());
+            for &x in v.iter() {
+                let z = f(x);
+                out.push(z.re);
+                out.push(z.im);
+            }
+            let arr = ArrayD::from_shape_vec(IxDyn(&shape), out).expect("shape matches");
+            Ok(arr.into_pyarray(py).into_any())
+        }
+    }
+}

@@ -1,0 +1,359 @@
+//! `phfast.PHQuintic`: one planar PH quintic with cached exact metrics.
+
+use crate::convert;
+use crate::errors::{core, guarded, invalid_input, type_error};
+use crate::params;
+use crate::pose::PyPose;
+use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use phfast_core::{hermite, PlanarPH, Pose, C};
+use pyo3::prelude::*;
+use pyo3::types::{PyComplex, PyList};
+use std::sync::OnceLock;
+
+/// A planar Pythagorean-hodograph quintic ``r(t)``, ``t`` in ``[0, 1]``.
+///
+/// Represented by its start point ``p0`` and the Bernstein coefficients
+/// ``w = (w0, w1, w2)`` of the complex generator, with ``r'(t) = w(t)**2``.
+/// Lengths are in metres, curvature in 1/m, bending energy in 1/m, angles
+/// in radians. Metrics are exact (closed form or polynomial roots) and
+/// cached on first use.
+#[pyclass(name = "PHQuintic", module = "phfast", frozen)]
+pub struct PyQuintic {
+    pub curve: PlanarPH,
+    max_kappa: OnceLock<(f64, f64)>,
+    energy: OnceLock<(f64, f64)>,
+    turning: OnceLock<(f64, f64)>,
+}
+
+impl PyQuintic {
+    pub fn wrap(curve: PlanarPH) -> Self {
+        PyQuintic { curve, max_kappa: OnceLock::new(), energy: OnceLock::new(), turning: OnceLock::new() }
+    }
+    fn max_kappa(&self) -> PyResult<(f64, f64)> {
+        if let Some(v) = self.max_kappa.get() {
+            return Ok(*v);
+        }
+        let v = guarded(|| self.curve.max_curvature())?;
+        Ok(*self.max_kappa.get_or_init(|| v))
+    }
+    fn energy(&self) -> PyResult<(f64, f64)> {
+        if let Some(v) = self.energy.get() {
+            return Ok(*v);
+        }
+        let v = guarded(|| self.curve.bending_energy_with_error())?;
+        Ok(*self.energy.get_or_init(|| v))
+    }
+    fn turning(&self) -> PyResult<(f64, f64)> {
+        if let Some(v) = self.turning.get() {
+            return Ok(*v);
+        }
+        let v = guarded(|| self.curve.turning())?;
+        Ok(*self.turning.get_or_init(|| v))
+    }
+}
+
+fn complex_triple(obj: &Bound<'_, PyAny>) -> PyResult<[C; 3]> {
+    let items: Vec<Bound<'_, PyAny>> = obj
+        .try_iter()
+        .map_err(|_| type_error("w must be a sequence of three complex numbers"))?
+        .collect::<PyResult<_>>()?;
+    if items.len() != 3 {
+        return Err(invalid_input(format!("w must have three complex coefficients, got {}", items.len())));
+    }
+    let mut w = [C::new(0.0, 0.0); 3];
+    for (k, it) in items.iter().enumerate() {
+        w[k] = if let Ok(z) = it.cast::<PyComplex>() {
+            C::new(z.real(), z.imag())
+        } else if it.hasattr("imag")? && it.hasattr("real")? && !it.is_instance_of::<pyo3::types::PyBool>() {
+            let re = convert::real(&it.getattr("real")?, &format!("w[{k}].real"))?;
+            let im = convert::real(&it.getattr("imag")?, &format!("w[{k}].imag"))?;
+            C::new(re, im)
+        } else {
+            return Err(type_error(format!("w[{k}] must be a complex number")));
+        };
+    }
+    Ok(w)
+}
+
+#[pymethods]
+impl PyQuintic {
+    /// Builds the curve from its start point ``p0`` (x, y) and generator
+    /// coefficients ``w`` (three complex numbers).
+    #[new]
+    fn new(p0: &Bound<'_, PyAny>, w: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let p0 = convert::point(p0, "p0")?;
+        let w = complex_triple(w)?;
+        core(|| PlanarPH::new(p0, w)).map(PyQuintic::wrap)
+    }
+
+    /// The good PH quintic interpolating ``r(0) = p0``, ``r(1) = p5``,
+    /// ``r'(0) = d0``, ``r'(1) = d1`` (points in m, derivatives in m per unit
+    /// parameter). ``select`` is ``"rotation"`` (least absolute rotation
+    /// index, default) or ``"energy"`` (least bending energy); ties are broken
+    /// by regularity, then the other measure, then the left-turning curve.
+    #[staticmethod]
+    #[pyo3(signature = (p0, p5, d0, d1, select = None))]
+    fn hermite(
+        p0: &Bound<'_, PyAny>,
+        p5: &Bound<'_, PyAny>,
+        d0: &Bound<'_, PyAny>,
+        d1: &Bound<'_, PyAny>,
+        select: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let sel = match select {
+            Some(s) => convert::select(s)?,
+            None => phfast_core::Select::Rotation,
+        };
+        let (p0, p5) = (convert::point(p0, "p0")?, convert::point(p5, "p5")?);
+        let (d0, d1) = (convert::point(d0, "d0")?, convert::point(d1, "d1")?);
+        core(|| hermite::hermite_select(p0, p5, d0, d1, sel)).map(PyQuintic::wrap)
+    }
+
+    /// The four PH quintic interpolants of the Hermite data, in the order
+    /// ``(w2 sign, w1 sign) = (+,+), (+,-), (-,+), (-,-)``.
+    #[staticmethod]
+    fn hermite_all<'py>(
+        py: Python<'py>,
+        p0: &Bound<'py, PyAny>,
+        p5: &Bound<'py, PyAny>,
+        d0: &Bound<'py, PyAny>,
+        d1: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let (p0, p5) = (convert::point(p0, "p0")?, convert::point(p5, "p5")?);
+        let (d0, d1) = (convert::point(d0, "d0")?, convert::point(d1, "d1")?);
+        let all = core(|| hermite::hermite_all(p0, p5, d0, d1))?;
+        let objs: Vec<Py<PyQuintic>> = all.iter().map(|c| Py::new(py, PyQuintic::wrap(*c))).collect::<PyResult<_>>()?;
+        PyList::new(py, objs)
+    }
+
+    /// The good PH quintic from pose ``start`` to pose ``goal`` (``Pose`` or
+    /// ``(x, y, heading)``, radians). ``k0``, ``k1`` are the magnitudes of
+    /// ``r'(0)`` and ``r'(1)`` (m per unit parameter; default: the chord
+    /// length ``|p5 - p0|``).
+    #[staticmethod]
+    #[pyo3(signature = (start, goal, k0 = None, k1 = None, select = None))]
+    fn from_poses(
+        start: &Bound<'_, PyAny>,
+        goal: &Bound<'_, PyAny>,
+        k0: Option<&Bound<'_, PyAny>>,
+        k1: Option<&Bound<'_, PyAny>>,
+        select: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let s = convert::pose(start, "start")?;
+        let g = convert::pose(goal, "goal")?;
+        let k0 = convert::opt_real(k0, "k0")?;
+        let k1 = convert::opt_real(k1, "k1")?;
+        let sel = match select {
+            Some(s) => convert::select(s)?,
+            None => phfast_core::Select::Rotation,
+        };
+        core(|| hermite::from_poses(&s, &g, k0, k1, sel)).map(PyQuintic::wrap)
+    }
+
+    /// Start point ``p0`` as ``(x, y)`` (m).
+    #[getter]
+    fn p0(&self) -> (f64, f64) {
+        (self.curve.p0.re, self.curve.p0.im)
+    }
+
+    /// Generator coefficients ``(w0, w1, w2)`` as a complex128 array ``(3,)``.
+    #[getter]
+    fn w<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        PyArray1::from_slice(py, &self.curve.w)
+    }
+
+    /// The six Bézier control points, ``(6, 2)`` float64 (m).
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let cp = self.curve.control_points();
+        let flat: Vec<f64> = cp.iter().flat_map(|z| [z.re, z.im]).collect();
+        PyArray1::from_vec(py, flat).reshape([6, 2])
+    }
+
+    /// Exact arc length (m).
+    #[getter]
+    fn length(&self) -> f64 {
+        self.curve.length()
+    }
+
+    /// Bending energy ``∫ kappa^2 ds`` (1/m), to a relative 1e-13 (see
+    /// ``bending_energy_error``). Infinite for a curve through a stationary
+    /// point (unless it is straight).
+    #[getter]
+    fn bending_energy(&self) -> PyResult<f64> {
+        Ok(self.energy()?.0)
+    }
+
+    /// Estimated absolute error bound of ``bending_energy``.
+    #[getter]
+    fn bending_energy_error(&self) -> PyResult<f64> {
+        Ok(self.energy()?.1)
+    }
+
+    /// Exact maximum of ``|kappa(t)|`` over ``[0, 1]`` (1/m).
+    #[getter]
+    fn max_curvature(&self) -> PyResult<f64> {
+        Ok(self.max_kappa()?.0)
+    }
+
+    /// A parameter ``t`` where ``|kappa|`` reaches ``max_curvature``.
+    #[getter]
+    fn max_curvature_param(&self) -> PyResult<f64> {
+        Ok(self.max_kappa()?.1)
+    }
+
+    /// Absolute rotation index ``(1/2pi) ∫ |kappa| ds`` (turns).
+    #[getter]
+    fn rotation_index(&self) -> PyResult<f64> {
+        Ok(self.turning()?.1)
+    }
+
+    /// Signed total turning ``∫ kappa ds`` (radians; positive = left).
+    #[getter]
+    fn total_turning(&self) -> PyResult<f64> {
+        Ok(self.turning()?.0)
+    }
+
+    /// True when the speed never vanishes on ``[0, 1]``.
+    #[getter]
+    fn is_regular(&self) -> PyResult<bool> {
+        guarded(|| self.curve.is_regular())
+    }
+
+    /// Start pose: ``r(0)`` with the heading of ``r'(0)``.
+    #[getter]
+    fn start(&self) -> PyResult<PyPose> {
+        pose_at(&self.curve, 0.0)
+    }
+
+    /// End pose: ``r(1)`` with the heading of ``r'(1)``.
+    #[getter]
+    fn end(&self) -> PyResult<PyPose> {
+        pose_at(&self.curve, 1.0)
+    }
+
+    /// Point ``r(t)`` (m): shape ``(2,)`` for a float, ``t.shape + (2,)``.
+    fn point<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        params::vector(t, "t", |x| self.curve.point(x))
+    }
+
+    /// Derivative of ``r`` of the given order at ``t`` (order 0 = point).
+    #[pyo3(signature = (t, order = None))]
+    fn derivative<'py>(&self, t: &Bound<'py, PyAny>, order: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+        let k: i64 = match order {
+            None => 1,
+            Some(o) if o.is_instance_of::<pyo3::types::PyBool>() => {
+                return Err(type_error("order must be a non-negative integer, got bool"))
+            }
+            Some(o) => o.extract().map_err(|_| type_error("order must be a non-negative integer"))?,
+        };
+        if k < 0 {
+            return Err(invalid_input(format!("order must be a non-negative integer, got {k}")));
+        }
+        params::vector(t, "t", |x| self.curve.derivative(x, k as usize))
+    }
+
+    /// Unit tangent at ``t``.
+    fn tangent<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        params::vector(t, "t", |x| self.curve.tangent(x))
+    }
+
+    /// Unit normal at ``t`` (the tangent turned left by 90 degrees).
+    fn normal<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        params::vector(t, "t", |x| self.curve.normal(x))
+    }
+
+    /// Signed curvature at ``t`` (1/m; positive = turning left).
+    fn curvature<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let der = self.curve.derived();
+        params::scalar(t, "t", |x| phfast_core::quintic::curvature_from(&der, x))
+    }
+
+    /// Parametric speed ``|r'(t)|`` (m per unit parameter).
+    fn speed<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        params::scalar(t, "t", |x| self.curve.speed(x))
+    }
+
+    /// Arc length from 0 to ``t`` (m), exact.
+    fn arc_length<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        params::scalar(t, "t", |x| self.curve.arc_length(x))
+    }
+
+    /// The parameter ``t`` at arc length ``s`` (m), ``0 <= s <= length``.
+    fn param_at_length<'py>(&self, s: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let len = self.curve.length();
+        let a = convert::array(s, "s")?;
+        let slack = 1e-12 * len.max(1.0);
+        for &v in a.as_array().iter() {
+            if !(v >= -slack && v <= len + slack) {
+                return Err(invalid_input(format!("s must lie in [0, length = {len}], got {v}")));
+            }
+        }
+        let f = |v: f64| self.curve.param_at_length(v);
+        if a.ndim() == 0 {
+            let v = *a.as_array().iter().next().unwrap_or(&0.0);
+            return Ok(pyo3::types::PyFloat::new(s.py(), f(v)).into_any());
+        }
+        let arr = a.as_array().mapv(f);
+        Ok(numpy::IntoPyArray::into_pyarray(arr, s.py()).into_any())
+    }
+
+    /// ``n`` points (``(n, 2)``, m) along the curve, equally spaced in arc
+    /// length (``uniform="arc"``, default) or in parameter (``"param"``).
+    #[pyo3(signature = (n, uniform = "arc"))]
+    fn sample<'py>(&self, py: Python<'py>, n: &Bound<'py, PyAny>, uniform: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if n.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(type_error("n must be an integer >= 2, got bool"));
+        }
+        let n: i64 = n.extract().map_err(|_| type_error("n must be an integer >= 2"))?;
+        if n < 2 {
+            return Err(invalid_input(format!("n must be an integer >= 2, got {n}")));
+        }
+        let n = n as usize;
+        let ts: Vec<f64> = match uniform {
+            "param" => (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
+            "arc" => {
+                let len = self.curve.length();
+                (0..n).map(|i| self.curve.param_at_length(len * i as f64 / (n - 1) as f64)).collect()
+            }
+            other => return Err(invalid_input(format!("uniform must be 'arc' or 'param', got {other:?}"))),
+        };
+        let mut out = vec![0.0; 2 * n];
+        phfast_core::batch::sample_points(std::slice::from_ref(&self.curve), &ts, &mut out);
+        PyArray1::from_vec(py, out).reshape([n, 2])
+    }
+
+    /// The same curve traversed from end to start.
+    fn reversed(&self) -> PyQuintic {
+        PyQuintic::wrap(self.curve.reversed())
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<PyQuintic>().map(|o| o.get().curve == self.curve).unwrap_or(false)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.curve.p0;
+        let e = self.curve.end_point();
+        format!(
+            "PHQuintic(start=({}, {}), end=({}, {}), length={})",
+            p.re,
+            p.im,
+            e.re,
+            e.im,
+            self.curve.length()
+        )
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, ((f64, f64), Vec<Bound<'py, PyComplex>>))> {
+        let c = slf.get().curve;
+        let w = c.w.iter().map(|z| PyComplex::from_doubles(slf.py(), z.re, z.im)).collect();
+        Ok((slf.get_type().into_any(), ((c.p0.re, c.p0.im), w)))
+    }
+}
+
+fn pose_at(c: &PlanarPH, t: f64) -> PyResult<PyPose> {
+    let p = c.point(t);
+    let u = c.tangent(t);
+    core(|| Pose::new(p.re, p.im, u.im.atan2(u.re))).map(PyPose)
+}
