@@ -16,11 +16,13 @@ pub(crate) fn invalid<T>(msg: impl Into<String>) -> PhResult<T> {
     Err(PhError::InvalidInput(msg.into()))
 }
 
-/// Rejects NaN and infinities, naming the offending value.
-pub(crate) fn check_finite(name: &str, v: f64) -> PhResult<()> {
+/// Rejects NaN and infinities, naming the offending value. The name is
+/// built only on failure (this sits on the hot path of every constructor).
+#[inline]
+pub(crate) fn check_finite(name: impl FnOnce() -> String, v: f64) -> PhResult<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        invalid(format!("{name} must be finite, got {v}"))
+        invalid(format!("{} must be finite, got {v}", name()))
     }
 }

@@ -8,9 +8,13 @@
 
 use crate::error::{check_finite, invalid, PhResult};
 use crate::quintic::PlanarPH;
+use crate::complex;
 use crate::C;
-use std::cmp::Ordering;
 use std::f64::consts::TAU;
+
+/// Largest supported coordinate or derivative component (m): far beyond any
+/// flight, small enough that squared magnitudes never overflow f64.
+pub const MAX_COORD: f64 = 1e100;
 
 /// A planar pose: position (m) and heading (radians, normalised to [0, 2pi)).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,9 +37,9 @@ pub fn normalize_angle(a: f64) -> f64 {
 
 impl Pose {
     pub fn new(x: f64, y: f64, heading: f64) -> PhResult<Pose> {
-        check_finite("x", x)?;
-        check_finite("y", y)?;
-        check_finite("heading", heading)?;
+        check_finite(|| "x".into(), x)?;
+        check_finite(|| "y".into(), y)?;
+        check_finite(|| "heading".into(), heading)?;
         Ok(Pose { x, y, heading: normalize_angle(heading) })
     }
     pub fn position(&self) -> C {
@@ -60,30 +64,35 @@ pub enum Select {
 /// The four interpolants, in the order (w2 sign, w1 sign) = (+,+), (+,-), (-,+), (-,-).
 pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
     for (name, z) in [("p0", p0), ("p5", p5), ("d0", d0), ("d1", d1)] {
-        check_finite(&format!("{name}.x"), z.re)?;
-        check_finite(&format!("{name}.y"), z.im)?;
+        check_finite(|| format!("{name}.x"), z.re)?;
+        check_finite(|| format!("{name}.y"), z.im)?;
+    }
+    for (name, z) in [("p0", p0), ("p5", p5), ("d0", d0), ("d1", d1)] {
+        if z.re.abs().max(z.im.abs()) > MAX_COORD {
+            return invalid(format!("{name} = ({}, {}) is beyond the supported magnitude {MAX_COORD:e}", z.re, z.im));
+        }
     }
     let chord = p5 - p0;
-    let scale = p0.norm().max(p5.norm());
-    if chord.norm() <= 1e-12 * scale || chord.norm() == 0.0 {
+    let scale2 = p0.norm_sqr().max(p5.norm_sqr());
+    if chord.norm_sqr() <= 1e-24 * scale2 || chord.norm_sqr() == 0.0 {
         return invalid(format!(
             "end points coincide: p0 = ({}, {}), p5 = ({}, {})",
             p0.re, p0.im, p5.re, p5.im
         ));
     }
-    if d0.norm() == 0.0 {
+    if d0.norm_sqr() == 0.0 {
         return invalid("end derivative d0 has zero length");
     }
-    if d1.norm() == 0.0 {
+    if d1.norm_sqr() == 0.0 {
         return invalid("end derivative d1 has zero length");
     }
-    let w0 = d0.sqrt();
-    let r1 = d1.sqrt();
+    let w0 = complex::sqrt(d0);
+    let r1 = complex::sqrt(d1);
     let mut out = [PlanarPH { p0, w: [w0, w0, w0] }; 4];
     let mut k = 0;
     for s2 in [1.0, -1.0] {
         let w2 = r1 * s2;
-        let q = (chord * 120.0 - (d0 + d1) * 15.0 + w0 * w2 * 10.0).sqrt();
+        let q = complex::sqrt(chord * 120.0 - (d0 + d1) * 15.0 + w0 * w2 * 10.0);
         for s1 in [1.0, -1.0] {
             let w1 = (w0 + w2) * -0.75 + q * (0.25 * s1);
             out[k] = PlanarPH { p0, w: [w0, w1, w2] };
@@ -98,27 +107,31 @@ pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
     Ok(out)
 }
 
-/// Scores used to rank the four interpolants.
-#[derive(Debug, Clone, Copy)]
-struct Score {
-    regular: bool,
-    primary: f64,
-    secondary: f64,
-    /// Signed turning (radians): decides exact mirror-image ties.
-    signed_turn: f64,
-}
-
-fn score(c: &PlanarPH, sel: Select) -> Score {
-    let (signed_turn, rot) = c.turning();
-    let regular = c.is_regular();
-    match sel {
-        Select::Rotation => Score { regular, primary: rot, secondary: f64::NAN, signed_turn },
-        Select::Energy => Score { regular, primary: c.bending_energy(), secondary: rot, signed_turn },
-    }
-}
-
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
+}
+
+/// Per-candidate measures, computed only when the ranking needs them.
+struct Candidate<'a> {
+    curve: &'a PlanarPH,
+    primary: f64,
+    signed_turn: f64,
+    abs_rotation: f64,
+    regular: Option<bool>,
+    secondary: Option<f64>,
+}
+
+impl Candidate<'_> {
+    fn regular(&mut self) -> bool {
+        *self.regular.get_or_insert_with(|| self.curve.is_regular())
+    }
+    fn secondary(&mut self, sel: Select) -> f64 {
+        let (c, rot) = (self.curve, self.abs_rotation);
+        *self.secondary.get_or_insert_with(|| match sel {
+            Select::Rotation => c.bending_energy(),
+            Select::Energy => rot,
+        })
+    }
 }
 
 /// Index of the good interpolant. The order is:
@@ -128,39 +141,42 @@ fn close(a: f64, b: f64) -> bool {
 /// 4. on a further tie (mirror images), the one turning more to the left
 ///    (larger signed total turning); then the lowest index.
 pub fn select_index(cands: &[PlanarPH; 4], sel: Select) -> usize {
-    let mut s: [Score; 4] = [score(&cands[0], sel), score(&cands[1], sel), score(&cands[2], sel), score(&cands[3], sel)];
+    let mut cs: [Candidate; 4] = std::array::from_fn(|i| {
+        let (signed_turn, abs_rotation) = cands[i].turning();
+        let primary = match sel {
+            Select::Rotation => abs_rotation,
+            Select::Energy => cands[i].bending_energy(),
+        };
+        Candidate { curve: &cands[i], primary, signed_turn, abs_rotation, regular: None, secondary: None }
+    });
     let mut best = 0;
     for i in 1..4 {
-        if better(&mut s, cands, sel, i, best) {
+        if better(&mut cs, sel, i, best) {
             best = i;
         }
     }
     best
 }
 
-fn better(s: &mut [Score; 4], c: &[PlanarPH; 4], sel: Select, i: usize, j: usize) -> bool {
-    if s[i].regular != s[j].regular {
-        return s[i].regular;
+fn better(cs: &mut [Candidate; 4], sel: Select, i: usize, j: usize) -> bool {
+    // Regularity is checked only where it can change the outcome: when the
+    // challenger is not worse on the criterion, or the incumbent is singular.
+    let not_worse = cs[i].primary <= cs[j].primary || close(cs[i].primary, cs[j].primary);
+    if !not_worse {
+        return !cs[j].regular() && cs[i].regular();
     }
-    if !close(s[i].primary, s[j].primary) {
-        return s[i].primary < s[j].primary;
+    let (ri, rj) = (cs[i].regular(), cs[j].regular());
+    if ri != rj {
+        return ri;
     }
-    // Secondary measure computed lazily: ties are rare.
-    for k in [i, j] {
-        if s[k].secondary.is_nan() {
-            s[k].secondary = match sel {
-                Select::Rotation => c[k].bending_energy(),
-                Select::Energy => c[k].rotation_index(),
-            };
-        }
+    if !close(cs[i].primary, cs[j].primary) {
+        return true; // strictly better criterion, same regularity
     }
-    if !close(s[i].secondary, s[j].secondary) {
-        return s[i].secondary < s[j].secondary;
+    let (si, sj) = (cs[i].secondary(sel), cs[j].secondary(sel));
+    if !close(si, sj) {
+        return si < sj;
     }
-    match s[i].signed_turn.partial_cmp(&s[j].signed_turn) {
-        Some(Ordering::Greater) if !close(s[i].signed_turn, s[j].signed_turn) => true,
-        _ => false,
-    }
+    cs[i].signed_turn > cs[j].signed_turn && !close(cs[i].signed_turn, cs[j].signed_turn)
 }
 
 /// The good interpolant of the Hermite data.
@@ -173,7 +189,7 @@ pub fn hermite_select(p0: C, p5: C, d0: C, d1: C, sel: Select) -> PhResult<Plana
 /// `k0, k1` (m per unit parameter; `None` = the chord length).
 pub fn from_poses(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64>, sel: Select) -> PhResult<PlanarPH> {
     let (p0, p5) = (start.position(), goal.position());
-    let chord = (p5 - p0).norm();
+    let chord = (p5 - p0).norm_sqr().sqrt();
     let k0 = tangent_magnitude("k0", k0, chord)?;
     let k1 = tangent_magnitude("k1", k1, chord)?;
     hermite_select(p0, p5, start.direction() * k0, goal.direction() * k1, sel)

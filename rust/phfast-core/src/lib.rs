@@ -9,6 +9,7 @@
 //! curvature in 1/m, bending energy in 1/m.
 
 pub mod batch;
+pub mod complex;
 pub mod error;
 pub mod hermite;
 pub mod poly;

@@ -80,79 +80,233 @@ fn effective_degree(c: &[f64], reach: f64) -> Option<usize> {
         return None; // identically zero
     }
     let mut n = c.len() - 1;
-    while n > 0 && c[n].abs() * reach.powi(n as i32) <= 1e-15 * scale {
+    let mut r = reach.powi(n as i32);
+    while n > 0 && c[n].abs() * r <= 1e-15 * scale {
         n -= 1;
+        r /= reach;
     }
     Some(n)
 }
 
 /// Real roots of `c` (power form, lowest degree first) in the closed
-/// interval `[lo, hi]`. An identically zero polynomial has no isolated roots
-/// and yields an empty list.
+/// interval `[lo, hi]`, sorted. An identically zero polynomial has no
+/// isolated roots and yields an empty list.
+///
+/// Degrees 1 and 2 are solved in closed form (then polished); higher
+/// degrees are isolated in Bernstein form on `[lo, hi]` by Descartes' rule of
+/// signs (a sub-interval whose Bernstein coefficients change sign once holds
+/// exactly one root) with de Casteljau bisection, and each isolated root is
+/// refined by safeguarded Newton. Roots of even multiplicity are reported
+/// when their cluster shrinks below 1e-12 of the interval with |p| at
+/// round-off level.
 pub fn roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
+    let mut out = Roots::new();
     if c.is_empty() || !(lo <= hi) {
-        return Roots::new();
+        return out;
     }
     let reach = lo.abs().max(hi.abs()).max(1.0);
-    let Some(n) = effective_degree(c, reach) else { return Roots::new() };
+    let Some(n) = effective_degree(c, reach) else { return out };
     assert!(n <= MAX_DEGREE, "polynomial degree above MAX_DEGREE");
-    if n == 0 {
-        return Roots::new();
-    }
     let p = &c[..=n];
-    let crit = if n == 1 { Roots::new() } else { critical_points(p, lo, hi, n) };
-    roots_between(p, lo, hi, &crit)
-}
-
-/// Interior roots of `p'` in (lo, hi): the monotonicity breakpoints of `p`.
-fn critical_points(p: &[f64], lo: f64, hi: f64, n: usize) -> Roots {
-    let mut d = [0.0f64; MAX_DEGREE + 1];
-    for j in 0..n {
-        d[j] = p[j + 1] * (j + 1) as f64;
-    }
-    let mut r = Roots::new();
-    for x in roots_in(&d[..n], lo, hi).as_slice() {
-        if *x > lo && *x < hi {
-            r.push(*x);
+    match n {
+        0 => {}
+        1 => {
+            let x = -p[0] / p[1];
+            if x >= lo && x <= hi {
+                out.push(x);
+            }
         }
-    }
-    r
-}
-
-/// Roots of `p` in [lo, hi] given its interior breakpoints `crit` (sorted),
-/// between which `p` is monotone. Roots exactly at `lo`/`hi` and double
-/// roots at breakpoints (|p| within round-off of zero) are included.
-fn roots_between(p: &[f64], lo: f64, hi: f64, crit: &Roots) -> Roots {
-    let mut out = Roots::new();
-    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let touch_tol = 64.0 * f64::EPSILON * scale;
-    let mut a = lo;
-    let mut fa = eval(p, a);
-    if fa == 0.0 {
-        out.push(a);
-    }
-    let n_int = crit.len() + 1;
-    for i in 0..n_int {
-        let b = if i < crit.len() { crit.as_slice()[i] } else { hi };
-        let fb = eval(p, b);
-        if (fa < 0.0 && fb > 0.0) || (fa > 0.0 && fb < 0.0) {
-            out.push(refine(p, a, b, fa));
-        } else if fb == 0.0 || (i < crit.len() && fb.abs() <= touch_tol) {
-            // A double root (p touches zero at a critical point).
-            out.push(b);
-        }
-        a = b;
-        fa = fb;
+        2 => quadratic_roots(p, lo, hi, &mut out),
+        _ => bernstein_roots(p, lo, hi, &mut out),
     }
     out
 }
 
-/// The unique root of the monotone `p` in (a, b), where `p(a)` and `p(b)`
-/// have opposite signs: Newton steps kept inside a shrinking bracket.
+fn quadratic_roots(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
+    let (c, b, a) = (p[0], p[1], p[2]);
+    let disc = b * b - 4.0 * a * c;
+    let scale = b * b + (4.0 * a * c).abs();
+    let mut rs = [f64::NAN; 2];
+    if disc < 0.0 {
+        // Complex pair, or a double root lost to round-off.
+        if -disc <= 1e-14 * scale {
+            rs[0] = -b / (2.0 * a);
+        }
+    } else {
+        let q = -0.5 * (b + b.signum() * disc.sqrt()); // no cancellation
+        if q != 0.0 {
+            rs[0] = q / a;
+            rs[1] = c / q;
+        } else {
+            rs[0] = 0.0; // b = c = 0
+        }
+    }
+    if rs[1] < rs[0] {
+        rs.swap(0, 1);
+    }
+    for x in rs {
+        if x.is_nan() {
+            continue;
+        }
+        // One Newton polish step; keep it only if it improves the residual.
+        let (f, df) = eval_with_derivative(p, x);
+        let y = if df != 0.0 { x - f / df } else { x };
+        let x = if eval(p, y).abs() < f.abs() { y } else { x };
+        if x >= lo && x <= hi {
+            out.push(x);
+        }
+    }
+}
+
+/// Sign changes in a coefficient list, zeros skipped.
+fn variations(b: &[f64]) -> usize {
+    let mut v = 0;
+    let mut last = 0.0f64;
+    for &x in b {
+        if x != 0.0 {
+            if last != 0.0 && (x < 0.0) != (last < 0.0) {
+                v += 1;
+            }
+            last = x;
+        }
+    }
+    v
+}
+
+/// Pascal's triangle up to MAX_DEGREE, built at compile time.
+const PASCAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
+    let mut t = [[0.0f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+    let mut n = 0;
+    while n <= MAX_DEGREE {
+        t[n][0] = 1.0;
+        let mut k = 1;
+        while k <= n {
+            t[n][k] = t[n - 1][k - 1] + if k < n { t[n - 1][k] } else { 0.0 };
+            k += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+fn bernstein_roots(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
+    // Monomorphised per degree so the small loops unroll and the arrays
+    // copied at each subdivision are exactly as long as needed.
+    match p.len() {
+        4 => bernstein_roots_n::<4>(p, lo, hi, out),
+        5 => bernstein_roots_n::<5>(p, lo, hi, out),
+        6 => bernstein_roots_n::<6>(p, lo, hi, out),
+        7 => bernstein_roots_n::<7>(p, lo, hi, out),
+        8 => bernstein_roots_n::<8>(p, lo, hi, out),
+        9 => bernstein_roots_n::<9>(p, lo, hi, out),
+        10 => bernstein_roots_n::<10>(p, lo, hi, out),
+        11 => bernstein_roots_n::<11>(p, lo, hi, out),
+        12 => bernstein_roots_n::<12>(p, lo, hi, out),
+        _ => bernstein_roots_n::<{ MAX_DEGREE + 1 }>(p, lo, hi, out),
+    }
+}
+
+/// `K` = degree + 1 coefficients.
+fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
+    let n = K - 1;
+    let h = hi - lo;
+    // Taylor shift and scale to u in [0, 1]: q(u) = p(lo + h u).
+    let mut q = [0.0f64; K];
+    q.copy_from_slice(&p[..K]);
+    if lo != 0.0 {
+        for i in 0..n {
+            for j in (i..n).rev() {
+                q[j] += lo * q[j + 1];
+            }
+        }
+    }
+    if h != 1.0 {
+        let mut hk = 1.0;
+        for qk in q.iter_mut() {
+            *qk *= hk;
+            hk *= h;
+        }
+    }
+    // Power -> Bernstein on [0, 1]: b_k = sum_j C(k,j)/C(n,j) q_j.
+    let mut qn = [0.0f64; K];
+    for j in 0..K {
+        qn[j] = q[j] / PASCAL[n][j];
+    }
+    let mut b = [0.0f64; K];
+    for k in 0..K {
+        let mut acc = 0.0;
+        for j in 0..=k {
+            acc += PASCAL[k][j] * qn[j];
+        }
+        b[k] = acc;
+    }
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut found = Roots::new();
+    if b[0] == 0.0 {
+        found.push(0.0);
+    }
+    isolate(&q, &b, 0.0, 1.0, scale, 0, &mut found);
+    if b[n] == 0.0 {
+        found.push(1.0);
+    }
+    found.vals[..found.len].sort_by(|x, y| x.total_cmp(y));
+    for &u in found.as_slice() {
+        out.push(lo + h * u);
+    }
+}
+
+/// Recursive Descartes isolation of the roots of the Bernstein polynomial
+/// `bb` on `[u0, u1]`; `qs` is the same polynomial in power form on [0, 1],
+/// used to refine.
+fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale: f64, depth: u32, found: &mut Roots) {
+    let n = K - 1;
+    match variations(bb) {
+        0 => {}
+        1 => {
+            let (fa, fb) = (bb[0], bb[n]);
+            if fa != 0.0 && fb != 0.0 {
+                found.push(refine(qs, u0, u1, fa));
+            }
+        }
+        _ if u1 - u0 <= 1e-12 || depth >= 60 => {
+            let m = 0.5 * (u0 + u1);
+            if eval(qs, m).abs() <= 1e-10 * scale {
+                found.push(m);
+            }
+        }
+        _ => {
+            // de Casteljau split at the middle.
+            let mut left = [0.0f64; K];
+            let mut right = [0.0f64; K];
+            let mut w = *bb;
+            for r in 0..K {
+                left[r] = w[0];
+                right[n - r] = w[n - r];
+                for i in 0..n - r {
+                    w[i] = 0.5 * (w[i] + w[i + 1]);
+                }
+            }
+            let m = 0.5 * (u0 + u1);
+            if left[n] == 0.0 {
+                found.push(m);
+            }
+            isolate(qs, &left, u0, m, scale, depth + 1, found);
+            isolate(qs, &right, m, u1, scale, depth + 1, found);
+        }
+    }
+}
+
+/// The unique root of `p` in (a, b), where `p(a)` and `p(b)` have opposite
+/// signs: Newton steps from the secant point, kept inside a shrinking
+/// bracket (bisection whenever Newton would leave it).
 fn refine(p: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
     let rising = fa < 0.0;
-    let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
+    let fb = eval(p, b);
+    let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+    if !(x > a && x < b) {
+        x = 0.5 * (a + b);
+    }
+    for _ in 0..100 {
         let (f, df) = eval_with_derivative(p, x);
         if f == 0.0 {
             return x;
@@ -164,7 +318,8 @@ fn refine(p: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
         }
         let newton = x - f / df;
         let next = if df != 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-        if (next - x).abs() <= 2.0 * f64::EPSILON * x.abs().max(1e-300) || b - a <= 2.0 * f64::EPSILON * x.abs().max(1e-300) {
+        let tol = 2.0 * f64::EPSILON * x.abs().max(1e-300);
+        if (next - x).abs() <= tol || b - a <= tol {
             return next;
         }
         x = next;

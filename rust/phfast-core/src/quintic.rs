@@ -19,6 +19,7 @@
 use crate::error::{check_finite, invalid, PhResult};
 use crate::poly;
 use crate::quadrature;
+use crate::complex;
 use crate::C;
 use std::f64::consts::PI;
 
@@ -53,11 +54,11 @@ impl PlanarPH {
     /// Builds a curve, rejecting non-finite data and a generator that is
     /// identically zero (a degenerate, zero-length curve).
     pub fn new(p0: C, w: [C; 3]) -> PhResult<Self> {
-        check_finite("p0.x", p0.re)?;
-        check_finite("p0.y", p0.im)?;
+        check_finite(|| "p0.x".into(), p0.re)?;
+        check_finite(|| "p0.y".into(), p0.im)?;
         for (k, wk) in w.iter().enumerate() {
-            check_finite(&format!("w{k}.real"), wk.re)?;
-            check_finite(&format!("w{k}.imag"), wk.im)?;
+            check_finite(|| format!("w{k}.real"), wk.re)?;
+            check_finite(|| format!("w{k}.imag"), wk.im)?;
         }
         if w.iter().all(|z| z.norm_sqr() == 0.0) {
             return invalid("w must not be identically zero (the curve would be a point)");
@@ -160,7 +161,7 @@ impl PlanarPH {
     pub fn tangent(&self, t: f64) -> C {
         let w = self.w_at(t);
         let h = w * w;
-        let m = h.norm();
+        let m = h.norm_sqr().sqrt();
         if m > 0.0 {
             h / m
         } else {
@@ -230,17 +231,36 @@ impl PlanarPH {
 
     /// `min |w(t)|` over [0, 1] relative to the largest `|w_k|`: 0 for a
     /// curve through a stationary point, near 1 for a well-spread one.
+    ///
+    /// `|w(t)| = |a2| |t - z1| |t - z2|` is small on [0, 1] only near the
+    /// projection of a complex root `z` of `w` onto the segment, so the
+    /// minimum over the end points and those projections is the minimum up
+    /// to a factor close to 1 whenever it is small (and never below it).
     pub fn regularity(&self) -> f64 {
-        let der = self.derived();
-        let scale = self.w.iter().fold(0.0f64, |m, z| m.max(z.norm()));
-        let d = der.d;
-        // Minimum of the quartic |w|^2: end points and interior critical points.
-        let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
-        let mut m = poly::eval(&d, 0.0).min(poly::eval(&d, 1.0));
-        for &t in poly::roots_in(&dd, 0.0, 1.0).as_slice() {
-            m = m.min(poly::eval(&d, t));
+        let [a0, a1, a2] = self.derived().a;
+        // Squared norms throughout (hypot is slow and inputs are bounded).
+        let scale2 = self.w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
+        let mut m2 = self.w[0].norm_sqr().min(self.w[2].norm_sqr());
+        let mut probe = |z: C| {
+            if z.re.is_finite() && z.im.is_finite() {
+                m2 = m2.min(self.w_at(z.re.clamp(0.0, 1.0)).norm_sqr());
+            }
+        };
+        if a2.norm_sqr() > 0.0 {
+            // Stable complex quadratic formula.
+            let disc = complex::sqrt(a1 * a1 - a2 * a0 * 4.0);
+            let sgn = if (a1.conj() * disc).re >= 0.0 { 1.0 } else { -1.0 };
+            let q = (a1 + disc * sgn) * -0.5;
+            if q.norm_sqr() > 0.0 {
+                probe(q / a2);
+                probe(a0 / q);
+            } else {
+                probe(C::new(0.0, 0.0));
+            }
+        } else if a1.norm_sqr() > 0.0 {
+            probe(-a0 / a1);
         }
-        m.max(0.0).sqrt() / scale
+        (m2 / scale2).sqrt()
     }
 
     /// True when `w` has no zero on [0, 1] (speed bounded away from 0).
@@ -279,7 +299,7 @@ impl PlanarPH {
     /// Applies `z -> scale * e^{i angle} z + shift` (a similarity).
     pub fn transformed(&self, rot_scale: C, shift: C) -> PlanarPH {
         // r' = w^2 scales by rot_scale, so w scales by its square root.
-        let root = rot_scale.sqrt();
+        let root = complex::sqrt(rot_scale);
         PlanarPH { p0: rot_scale * self.p0 + shift, w: [root * self.w[0], root * self.w[1], root * self.w[2]] }
     }
 

@@ -1,0 +1,47 @@
+//! Small complex helpers on the hot path.
+
+use crate::C;
+
+/// Principal square root, without the polar round trip (atan2, sin, cos)
+/// of the generic implementation: about ten times faster, same branch
+/// (non-negative real part; on the negative real axis the sign of the
+/// imaginary part, including a signed zero, picks the root).
+#[inline]
+pub fn sqrt(z: C) -> C {
+    let (x, y) = (z.re, z.im);
+    if x == 0.0 && y == 0.0 {
+        return C::new(0.0, y);
+    }
+    // |z| without hypot's overflow guard: inputs are bounded (see MAX_COORD).
+    let r = (x * x + y * y).sqrt();
+    if x >= 0.0 {
+        let t = (0.5 * (r + x)).sqrt();
+        C::new(t, y / (2.0 * t))
+    } else {
+        let t = (0.5 * (r - x)).sqrt();
+        C::new(y.abs() / (2.0 * t), t.copysign(y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_the_generic_principal_root() {
+        let mut s: u64 = 7;
+        for _ in 0..10_000 {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let a = ((s >> 11) as f64) / ((1u64 << 53) as f64) * 20.0 - 10.0;
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let b = ((s >> 11) as f64) / ((1u64 << 53) as f64) * 20.0 - 10.0;
+            let z = C::new(a, b);
+            let r = sqrt(z);
+            assert!((r - z.sqrt()).norm() <= 1e-14 * (1.0 + z.norm().sqrt()), "{z} {r}");
+            assert!((r * r - z).norm() <= 1e-14 * (1.0 + z.norm()));
+            assert!(r.re >= 0.0);
+        }
+        assert_eq!(sqrt(C::new(-4.0, 0.0)), C::new(0.0, 2.0));
+        assert_eq!(sqrt(C::new(-4.0, -0.0)), C::new(0.0, -2.0));
+    }
+}
