@@ -67,38 +67,54 @@ fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
 /// whichever is larger), splitting the worst piece first, at most
 /// `max_pieces` pieces.
 pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64, abs_tol: f64, max_pieces: usize) -> Integral {
-    // Pieces as (a, b, value, error); small fixed-capacity work list.
+    use std::collections::BinaryHeap;
+    // Pieces in a max-heap on their error estimate: the worst is split first.
+    #[derive(PartialEq)]
+    struct Piece(f64, f64, f64, f64); // (error, a, b, value)
+    impl Eq for Piece {}
+    impl PartialOrd for Piece {
+        fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(o))
+        }
+    }
+    impl Ord for Piece {
+        fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+            self.0.total_cmp(&o.0)
+        }
+    }
     let (v0, e0) = gk15(&f, a, b);
-    let mut pieces: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(16);
-    pieces.push((a, b, v0, e0));
     let mut total = v0;
     let mut err = e0;
+    if err <= abs_tol.max(rel_tol * total.abs()) {
+        return Integral { value: v0, error_bound: e0, converged: true };
+    }
+    let mut heap = BinaryHeap::with_capacity(32);
+    heap.push(Piece(e0, a, b, v0));
+    let mut converged = true;
     while err > abs_tol.max(rel_tol * total.abs()) {
-        if pieces.len() >= max_pieces {
-            return Integral { value: total, error_bound: err, converged: false };
+        if heap.len() >= max_pieces {
+            converged = false;
+            break;
         }
-        // Bisect the piece with the largest error estimate.
-        let (iw, _) = pieces
-            .iter()
-            .enumerate()
-            .fold((0, -1.0), |(bi, be), (i, p)| if p.3 > be { (i, p.3) } else { (bi, be) });
-        let (pa, pb, pv, pe) = pieces.swap_remove(iw);
+        let Some(Piece(pe, pa, pb, pv)) = heap.pop() else { break };
         let m = 0.5 * (pa + pb);
+        if !(m > pa && m < pb) {
+            // Interval too small to split further.
+            heap.push(Piece(pe, pa, pb, pv));
+            converged = false;
+            break;
+        }
         let (lv, le) = gk15(&f, pa, m);
         let (rv, re) = gk15(&f, m, pb);
         total += lv + rv - pv;
         err += le + re - pe;
-        pieces.push((pa, m, lv, le));
-        pieces.push((m, pb, rv, re));
-        if !(m > pa && m < pb) {
-            // Interval too small to split further.
-            return Integral { value: total, error_bound: err, converged: false };
-        }
+        heap.push(Piece(le, pa, m, lv));
+        heap.push(Piece(re, m, pb, rv));
     }
     // Re-sum the pieces to avoid drift from the running updates.
-    let value: f64 = pieces.iter().map(|p| p.2).sum();
-    let error_bound: f64 = pieces.iter().map(|p| p.3).sum();
-    Integral { value, error_bound, converged: true }
+    let value: f64 = heap.iter().map(|p| p.3).sum();
+    let error_bound: f64 = heap.iter().map(|p| p.0).sum();
+    Integral { value, error_bound, converged }
 }
 
 #[cfg(test)]

@@ -185,7 +185,7 @@ impl PlanarPH {
     /// Signed curvature (1/m). At a stationary point (w = 0) the curvature is
     /// unbounded and `+inf` is returned (never NaN).
     pub fn curvature(&self, t: f64) -> f64 {
-        curvature_from(&self.derived(), t)
+        curvature_at(&self.w, t)
     }
 
     /// Exact total arc length (m): the integral of the quartic speed.
@@ -215,7 +215,7 @@ impl PlanarPH {
 
     /// Exact maximum of |kappa| and a parameter where it is attained.
     pub fn max_curvature(&self) -> (f64, f64) {
-        max_abs_curvature(&self.derived())
+        max_abs_curvature(&self.w, &self.derived())
     }
 
     /// Signed total turning `integral kappa ds` (radians) and the absolute
@@ -282,9 +282,9 @@ impl PlanarPH {
         if !self.is_regular() {
             return (f64::INFINITY, 0.0);
         }
+        let w = self.w;
         let f = |t: f64| {
-            let nt = poly::eval(&n, t);
-            let dt = poly::eval(&der.d, t);
+            let (nt, dt) = numerator_and_speed(&w, t);
             4.0 * nt * nt / (dt * dt * dt)
         };
         let r = quadrature::integrate(f, 0.0, 1.0, ENERGY_REL_TOL, 0.0, 4096);
@@ -311,14 +311,34 @@ impl PlanarPH {
     }
 }
 
-pub fn curvature_from(der: &Derived, t: f64) -> f64 {
-    let dt = poly::eval(&der.d, t);
-    let nt = poly::eval(&der.n, t);
-    if dt > 0.0 {
-        2.0 * nt / (dt * dt)
+/// Signed curvature from `w(t)` and `w'(t)` evaluated in Bernstein form.
+/// Evaluating the expanded polynomials `N`, `D` instead loses accuracy near
+/// a (near-)cusp, where `|w|^2` cancels.
+#[inline]
+pub fn curvature_at(w: &[C; 3], t: f64) -> f64 {
+    let (n, d) = numerator_and_speed(w, t);
+    if d > 0.0 {
+        2.0 * n / (d * d)
     } else {
         f64::INFINITY
     }
+}
+
+/// `(Im(conj(w) w'), |w|^2)` at `t`, both from the Bernstein form of `w`.
+#[inline]
+fn numerator_and_speed(w: &[C; 3], t: f64) -> (f64, f64) {
+    let s = 1.0 - t;
+    let wt = w[0] * (s * s) + w[1] * (2.0 * s * t) + w[2] * (t * t);
+    let dw = ((w[1] - w[0]) * s + (w[2] - w[1]) * t) * 2.0;
+    ((wt.conj() * dw).im, wt.norm_sqr())
+}
+
+/// Curvature from the power-form data (kept for callers holding `Derived`).
+pub fn curvature_from(der: &Derived, t: f64) -> f64 {
+    let w0 = der.a[0];
+    let w1 = der.a[0] + der.a[1] * 0.5;
+    let w2 = der.a[0] + der.a[1] + der.a[2];
+    curvature_at(&[w0, w1, w2], t)
 }
 
 fn arc_length_from(d: &[f64; 5], t: f64) -> f64 {
@@ -353,7 +373,7 @@ fn param_at_length_from(d: &[f64; 5], total: f64, s: f64) -> f64 {
     t
 }
 
-fn max_abs_curvature(der: &Derived) -> (f64, f64) {
+fn max_abs_curvature(w: &[C; 3], der: &Derived) -> (f64, f64) {
     let n = der.n;
     let d = der.d;
     // M = N' D - 2 N D'  (degree <= 5)
@@ -370,13 +390,13 @@ fn max_abs_curvature(der: &Derived) -> (f64, f64) {
             m[i + j] -= 2.0 * a * b;
         }
     }
-    let mut best = (curvature_from(der, 0.0).abs(), 0.0);
-    let k1 = curvature_from(der, 1.0).abs();
+    let mut best = (curvature_at(w, 0.0).abs(), 0.0);
+    let k1 = curvature_at(w, 1.0).abs();
     if k1 > best.0 {
         best = (k1, 1.0);
     }
     for &t in poly::roots_in(&m, 0.0, 1.0).as_slice() {
-        let k = curvature_from(der, t).abs();
+        let k = curvature_at(w, t).abs();
         if k > best.0 {
             best = (k, t);
         }

@@ -104,7 +104,9 @@ fn select() -> impl Strategy<Value = Select> {
     prop_oneof![Just(Select::Rotation), Just(Select::Energy)]
 }
 
+/// `cases` per property unless `PROPTEST_CASES` is set (for longer soak runs).
 fn config(cases: u32) -> Config {
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(cases);
     Config { cases, failure_persistence: None, ..Config::default() }
 }
 
@@ -218,9 +220,21 @@ fn energy_density(c: &PlanarPH, t: f64) -> f64 {
 /// with a geometric grading `t* +- 1e-7 * 2^k` (k = 0..24) around the
 /// parameter `t*` of minimal speed (dense scan + golden section), where the
 /// integrand peaks. Every panel is checked against its two halves; the
-/// reference is "converged" when the halved and unhalved totals agree to 1e-13
+/// reference is "converged" when the halved and unhalved totals agree to 1e-11
 /// relative (the halved total is returned).
 fn reference_energy(c: &PlanarPH) -> (f64, bool) {
+    // Retry on a finer base mesh when the panel halving check fails.
+    let mut r = reference_energy_on(c, 256);
+    for base in [1024, 4096] {
+        if r.1 {
+            break;
+        }
+        r = reference_energy_on(c, base);
+    }
+    r
+}
+
+fn reference_energy_on(c: &PlanarPH, base: usize) -> (f64, bool) {
     let gl = gauss_legendre(16);
     // t* = argmin speed.
     let n = 2000;
@@ -241,7 +255,7 @@ fn reference_energy(c: &PlanarPH) -> (f64, bool) {
         }
     }
     let ts = 0.5 * (a + b);
-    let mut mesh: Vec<f64> = (0..=256).map(|i| i as f64 / 256.0).collect();
+    let mut mesh: Vec<f64> = (0..=base).map(|i| i as f64 / base as f64).collect();
     for k in 0..25 {
         let d = 1e-7 * 2f64.powi(k);
         for t in [ts - d, ts + d] {
@@ -264,7 +278,9 @@ fn reference_energy(c: &PlanarPH) -> (f64, bool) {
         coarse += panel(lo, hi);
         fine += panel(lo, mid) + panel(mid, hi);
     }
-    (fine, (fine - coarse).abs() <= 1e-13 * fine.abs())
+    // 1e-11: enough to judge the 1e-10 comparison; the reference's own
+    // round-off (derivatives near a cusp) keeps it from 1e-13 on some curves.
+    (fine, (fine - coarse).abs() <= 1e-11 * fine.abs())
 }
 
 /// Rigid motion `z -> rot z + shift`, |rot| = 1.
@@ -502,37 +518,32 @@ proptest! {
         prop_assert!(kmax >= dense * (1.0 - 1e-12), "kmax {kmax} at {tmax} < sampled {dense} at {targ}");
     }
 
-    /// Bending energy vs an independent reference (`reference_energy`:
-    /// composite 16-point Gauss–Legendre of kappa^2 * speed computed from
-    /// `derivative`, on a mesh graded towards the slowest point, self-checked
-    /// by panel halving). Tolerance: relative 1e-10, for the selected curve
-    /// and for every candidate of `hermite_all` with regularity >= 1e-4
-    /// (documented filter: the energy's own condition number w.r.t. rounding
-    /// of w is ~ eps / regularity, so 1e-10 is a fair demand down to 1e-4;
-    /// the reference agrees with 40-digit quadrature far below that).
-    /// Also: `bending_energy_with_error` returns the same value and a bound
-    /// that covers the actual error up to round-off: bound >= |E - reference| - 1e-11 E.
+    /// Bending energy of the selected curve vs an independent reference
+    /// (`reference_energy`: composite 16-point Gauss–Legendre of
+    /// kappa^2 * speed computed from `derivative`, on a mesh graded towards
+    /// the slowest point, self-checked by panel halving; it agrees with
+    /// 40-digit mpmath quadrature to ~1e-13 on the cases checked).
+    /// Tolerance: relative 1e-10 (see `check_energy` for the error bound).
     #[test]
-    fn bending_energy_matches_reference_quadrature(cs in case(), sel in select()) {
+    fn bending_energy_of_selected_curve_matches_reference(cs in case(), sel in select()) {
         let (p0, p5, d0, d1) = cs.hermite();
         let chosen = hermite_select(p0, p5, d0, d1, sel).unwrap();
-        let all = hermite_all(p0, p5, d0, d1).unwrap();
-        for (i, c) in std::iter::once(&chosen).chain(all.iter()).enumerate() {
-            if c.regularity() < 1e-4 {
-                continue;
+        check_energy(&chosen, "selected")?;
+    }
+
+    /// The same for every candidate of `hermite_all` with regularity >= 1e-4
+    /// (documented filter: the energy's own condition number w.r.t. rounding
+    /// of w is ~ eps / regularity, so relative 1e-10 is a fair demand down to
+    /// regularity 1e-4, and the graded reference resolves the peak there).
+    /// Candidates of regularity 1e-3..1e-2 occur in a few percent of random
+    /// pose pairs and are scored by `Select::Energy`.
+    #[test]
+    fn bending_energy_of_all_candidates_matches_reference(cs in case()) {
+        let (p0, p5, d0, d1) = cs.hermite();
+        for (i, c) in hermite_all(p0, p5, d0, d1).unwrap().iter().enumerate() {
+            if c.regularity() >= 1e-4 {
+                check_energy(c, &format!("candidate #{i}"))?;
             }
-            let e = c.bending_energy();
-            let (reference, converged) = reference_energy(c);
-            prop_assert!(converged, "reference quadrature did not converge for {c:?}");
-            prop_assert!(rel_close(e, reference, 1e-10),
-                "curve {i} (0 = selected) {c:?}, regularity {:.3e}: energy {e} vs reference {reference} (rel {:.2e})",
-                c.regularity(), ((e - reference) / reference).abs());
-            let (v, err) = c.bending_energy_with_error();
-            prop_assert_eq!(v.to_bits(), e.to_bits());
-            // The K15-G7 estimate does not see round-off in the integrand;
-            // 1e-11 * E is allowed for that.
-            prop_assert!(err >= 0.0 && err >= (e - reference).abs() - 1e-11 * reference,
-                "curve {i}: error bound {err} does not cover actual error {}", (e - reference).abs());
         }
     }
 
@@ -659,6 +670,26 @@ fn check_batch_equals_single(cases: &[Case], sel: Select, kall: f64) -> Result<(
             prop_assert!((out[k] - p.re).abs() <= tol && (out[k + 1] - p.im).abs() <= tol, "sample row {} t={}", i, t);
         }
     }
+    Ok(())
+}
+
+/// Energy of `c` vs `reference_energy`: relative 1e-10. Also
+/// `bending_energy_with_error` returns the same value, and its bound covers
+/// the actual error up to round-off: bound >= |E - reference| - 1e-11 E (the
+/// K15-G7 estimate cannot see round-off in the integrand; 1e-11 E is allowed
+/// for that).
+fn check_energy(c: &PlanarPH, label: &str) -> Result<(), TestCaseError> {
+    let e = c.bending_energy();
+    let (reference, converged) = reference_energy(c);
+    prop_assert!(converged, "reference quadrature did not converge for {:?}", c);
+    let rel = ((e - reference) / reference).abs();
+    prop_assert!(rel_close(e, reference, 1e-10),
+        "{} {:?}, regularity {:.3e}: energy {} vs reference {} (rel {:.2e})", label, c, c.regularity(), e, reference, rel);
+    let (v, err) = c.bending_energy_with_error();
+    prop_assert_eq!(v.to_bits(), e.to_bits());
+    prop_assert!(err >= 0.0 && err >= (e - reference).abs() - 1e-11 * reference,
+        "{} {:?}, regularity {:.3e}: energy {} (reference {}), error bound {:.3e} does not cover actual error {:.3e} (rel {:.2e})",
+        label, c, c.regularity(), e, reference, err, (e - reference).abs(), rel);
     Ok(())
 }
 
