@@ -9,6 +9,8 @@
 //! curvature in 1/m, bending energy in 1/m.
 
 pub mod batch;
+pub mod clearance;
+pub mod geometry;
 pub mod complex;
 pub mod error;
 pub mod hermite;

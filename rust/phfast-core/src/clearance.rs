@@ -1,0 +1,317 @@
+//! Exact clearance between a PH quintic and an obstacle.
+//!
+//! The curve `r(t)` is a polynomial of degree 5 and its hodograph `r'` of
+//! degree 4, so every first-order condition of a distance problem is a real
+//! polynomial in `t`, solved exactly by [`crate::poly::roots_in`]:
+//! - point `v` (circle centre, polygon vertex): `Re(conj(r - v) r') = 0`, degree 9;
+//! - edge interior, direction `e`: `Im(conj(e) r') = 0`, degree 4;
+//! - crossing an edge line: `Im(conj(e) (r - a)) = 0`, degree 5;
+//! - reaching a distance `m` from a point: `|r - v|^2 - m^2 = 0`, degree 10.
+//!
+//! The distance to a polygon (convex or not) is the minimum over its edges,
+//! each the minimum over the curve end points, the edge's interior critical
+//! points and its vertices (the distance to a segment is C^1 along the curve,
+//! so no other candidates exist). Features that cannot beat the current
+//! upper bound (their box distance to the curve's control-point box is
+//! larger) are skipped. The result is exact up to root precision (about
+//! 1e-15 relative in `t`), well inside the 1e-9 relative tolerance promised.
+
+use crate::geometry::{cross, Aabb, PolygonShape, Shape};
+use crate::poly;
+use crate::quintic::PlanarPH;
+use crate::C;
+
+/// Minimum distance between a curve and an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// Minimum distance (m) from the curve to the (inflated) obstacle; 0 when
+    /// they touch or cross.
+    pub distance: f64,
+    /// Curve parameter where it is reached (for a crossing: the first entry).
+    pub t: f64,
+    /// The curve point `r(t)`.
+    pub point: C,
+    pub intersects: bool,
+}
+
+/// Power-form polynomials of one curve, shared by the queries.
+struct CurvePolys {
+    /// r(t) - origin, lowest first (degree 5).
+    r: [C; 6],
+    /// r'(t) (degree 4).
+    h: [C; 5],
+    aabb: Aabb,
+}
+
+impl CurvePolys {
+    fn new(c: &PlanarPH) -> CurvePolys {
+        let r = c.power_coefficients();
+        let h = [r[1], r[2] * 2.0, r[3] * 3.0, r[4] * 4.0, r[5] * 5.0];
+        CurvePolys { r, h, aabb: Aabb::of_points(&c.control_points()) }
+    }
+
+    /// Critical parameters of |r(t) - v|^2: roots of Re(conj(r - v) r').
+    fn point_critical(&self, v: C) -> poly::Roots {
+        let mut g = [0.0f64; 10];
+        for (k, rk) in self.r.iter().enumerate() {
+            let rk = if k == 0 { rk - v } else { *rk };
+            for (j, hj) in self.h.iter().enumerate() {
+                g[k + j] += (rk.conj() * hj).re;
+            }
+        }
+        poly::roots_in(&g, 0.0, 1.0)
+    }
+
+    /// Roots of |r(t) - v|^2 - m^2 (degree 10).
+    fn point_reach(&self, v: C, m: f64) -> poly::Roots {
+        let mut g = [0.0f64; 11];
+        for (k, rk) in self.r.iter().enumerate() {
+            let rk = if k == 0 { rk - v } else { *rk };
+            for (j, rj) in self.r.iter().enumerate() {
+                let rj = if j == 0 { rj - v } else { *rj };
+                g[k + j] += (rk.conj() * rj).re;
+            }
+        }
+        g[0] -= m * m;
+        poly::roots_in(&g, 0.0, 1.0)
+    }
+
+    /// Roots of Im(conj(e) r'(t)): the tangent parallel to `e`.
+    fn parallel(&self, e: C) -> poly::Roots {
+        let g: [f64; 5] = std::array::from_fn(|j| (e.conj() * self.h[j]).im);
+        poly::roots_in(&g, 0.0, 1.0)
+    }
+
+    /// Roots of Im(conj(e) (r(t) - a)) - offset: meeting the line through
+    /// `a` along `e` shifted by `offset / |e|` to the left.
+    fn line(&self, a: C, e: C, offset: f64) -> poly::Roots {
+        let mut g: [f64; 6] = std::array::from_fn(|k| (e.conj() * self.r[k]).im);
+        g[0] -= (e.conj() * a).im + offset;
+        poly::roots_in(&g, 0.0, 1.0)
+    }
+}
+
+fn edge_param(p: C, a: C, e: C) -> f64 {
+    ((p - a).conj() * e).re / e.norm_sqr()
+}
+
+/// Clearance of `curve` from `shape`.
+pub fn clearance(curve: &PlanarPH, shape: &Shape) -> Clearance {
+    let cp = CurvePolys::new(curve);
+    match shape {
+        Shape::Circle { center, radius } => circle_clearance(curve, &cp, *center, *radius),
+        Shape::Polygon { polygon, rounding } => polygon_clearance(curve, &cp, polygon, *rounding),
+    }
+}
+
+fn circle_clearance(curve: &PlanarPH, cp: &CurvePolys, center: C, radius: f64) -> Clearance {
+    let mut best = (f64::INFINITY, 0.0);
+    let mut consider = |t: f64| {
+        let d = (curve.point(t) - center).norm();
+        if d < best.0 {
+            best = (d, t);
+        }
+    };
+    consider(0.0);
+    consider(1.0);
+    for &t in cp.point_critical(center).as_slice() {
+        consider(t);
+    }
+    let (d, t) = best;
+    if d <= radius {
+        // Report the first entry into the disk as the contact parameter.
+        let entry = first_contact(curve, &Shape::Circle { center, radius }, 0.0).map(|(t, _)| t).unwrap_or(t);
+        return Clearance { distance: 0.0, t: entry, point: curve.point(entry), intersects: true };
+    }
+    Clearance { distance: d - radius, t, point: curve.point(t), intersects: false }
+}
+
+/// First parameter where the curve crosses the polygon boundary, if any.
+fn first_crossing(cp: &CurvePolys, poly: &PolygonShape) -> Option<f64> {
+    let mut first: Option<f64> = None;
+    for (a, b) in poly.edges() {
+        let e = b - a;
+        if Aabb::of_points(&[a, b]).distance(&cp.aabb) > 0.0 {
+            continue;
+        }
+        for &t in cp.line(a, e, 0.0).as_slice() {
+            let p = eval_r(cp, t);
+            let u = edge_param(p, a, e);
+            if (-1e-12..=1.0 + 1e-12).contains(&u) && first.is_none_or(|f| t < f) {
+                first = Some(t);
+            }
+        }
+    }
+    first
+}
+
+fn eval_r(cp: &CurvePolys, t: f64) -> C {
+    let mut acc = C::new(0.0, 0.0);
+    for k in (0..6).rev() {
+        acc = acc * t + cp.r[k];
+    }
+    acc
+}
+
+fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rounding: f64) -> Clearance {
+    let start = curve.point(0.0);
+    if poly.contains(start) {
+        return Clearance { distance: 0.0, t: 0.0, point: start, intersects: true };
+    }
+    if let Some(t) = first_crossing(cp, poly) {
+        return Clearance { distance: 0.0, t, point: curve.point(t), intersects: true };
+    }
+    // The curve lies outside: minimise the distance to the boundary.
+    let mut best = (f64::INFINITY, 0.0);
+    for t in [0.0, 0.5, 1.0] {
+        let d = poly.boundary_distance(curve.point(t));
+        if d < best.0 {
+            best = (d, t);
+        }
+    }
+    let verts = poly.vertices();
+    for &v in verts {
+        if cp.aabb.distance_to_point(v) >= best.0 {
+            continue;
+        }
+        for &t in cp.point_critical(v).as_slice() {
+            let d = (curve.point(t) - v).norm();
+            if d < best.0 {
+                best = (d, t);
+            }
+        }
+    }
+    for (a, b) in poly.edges() {
+        if Aabb::of_points(&[a, b]).distance(&cp.aabb) >= best.0 {
+            continue;
+        }
+        let e = b - a;
+        for &t in cp.parallel(e).as_slice() {
+            let p = curve.point(t);
+            let u = edge_param(p, a, e);
+            if u > 0.0 && u < 1.0 {
+                let d = cross(e, p - a).abs() / e.norm();
+                if d < best.0 {
+                    best = (d, t);
+                }
+            }
+        }
+    }
+    let (d, t) = best;
+    if d <= rounding {
+        let shape = Shape::Polygon { polygon: std::sync::Arc::new(poly.clone()), rounding };
+        let entry = first_contact(curve, &shape, 0.0).map(|(t, _)| t).unwrap_or(t);
+        return Clearance { distance: 0.0, t: entry, point: curve.point(entry), intersects: true };
+    }
+    Clearance { distance: d - rounding, t, point: curve.point(t), intersects: false }
+}
+
+/// The first parameter at which the curve comes within `margin` (m, >= 0)
+/// of the obstacle, with the curve point there; `None` if it never does.
+pub fn first_contact(curve: &PlanarPH, shape: &Shape, margin: f64) -> Option<(f64, C)> {
+    let margin = margin.max(0.0);
+    let start = curve.point(0.0);
+    if shape.distance_to_point(start) <= margin {
+        return Some((0.0, start));
+    }
+    let cp = CurvePolys::new(curve);
+    let mut cands: Vec<f64> = Vec::new();
+    match shape {
+        Shape::Circle { center, radius } => {
+            cands.extend_from_slice(cp.point_reach(*center, radius + margin).as_slice());
+        }
+        Shape::Polygon { polygon, rounding } => {
+            let m = rounding + margin;
+            let reach = cp.aabb.inflated(m);
+            for &v in polygon.vertices() {
+                if m > 0.0 && reach.distance_to_point(v) <= 0.0 {
+                    cands.extend_from_slice(cp.point_reach(v, m).as_slice());
+                }
+            }
+            for (a, b) in polygon.edges() {
+                if Aabb::of_points(&[a, b]).distance(&reach) > 0.0 {
+                    continue;
+                }
+                let e = b - a;
+                let l = e.norm();
+                // Outward offsets of the edge line (the right side of a
+                // counter-clockwise edge), and the line itself.
+                for off in [0.0, -m * l, m * l] {
+                    cands.extend_from_slice(cp.line(a, e, off).as_slice());
+                }
+            }
+        }
+    }
+    cands.sort_by(|a, b| a.total_cmp(b));
+    let scale = shape.scale();
+    let tol = 1e-9 * scale;
+    cands.into_iter().map(|t| (t, curve.point(t))).find(|(_, p)| shape.distance_to_point(*p) <= margin + tol)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hermite::{hermite_select, Select};
+
+    fn curve() -> PlanarPH {
+        hermite_select(C::new(0.0, 0.0), C::new(10.0, 0.0), C::new(10.0, 10.0), C::new(10.0, -10.0), Select::Rotation).unwrap()
+    }
+
+    fn dense_min(c: &PlanarPH, s: &Shape) -> f64 {
+        (0..=200_000).map(|i| s.distance_to_point(c.point(i as f64 / 200_000.0))).fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn circle_clearance_matches_dense_sampling() {
+        let c = curve();
+        for (cx, cy, r) in [(5.0, 8.0, 1.0), (5.0, -3.0, 2.0), (12.0, 1.0, 0.5), (-3.0, -4.0, 1.5)] {
+            let s = Shape::circle(C::new(cx, cy), r).unwrap();
+            let got = clearance(&c, &s);
+            let dense = dense_min(&c, &s);
+            assert!(got.distance <= dense + 1e-12, "{got:?} vs {dense}");
+            assert!(got.distance >= dense - 1e-6, "{got:?} vs {dense}");
+            assert!(!got.intersects);
+        }
+        let hit = clearance(&c, &Shape::circle(C::new(5.0, 2.0), 1.0).unwrap());
+        assert!(hit.intersects && hit.distance == 0.0);
+        assert!(((hit.point - C::new(5.0, 2.0)).norm() - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn polygon_clearance_matches_dense_sampling() {
+        let c = curve();
+        let squares = [(5.0, 8.0), (5.0, -3.0), (12.0, 1.0), (0.0, 5.0)];
+        for (x, y) in squares {
+            let s = Shape::rectangle(C::new(x, y), 2.0, 1.0, 0.3).unwrap();
+            let got = clearance(&c, &s);
+            let dense = dense_min(&c, &s);
+            assert!(got.distance <= dense + 1e-12, "{got:?} vs {dense}");
+            assert!(got.distance >= dense - 1e-6, "{got:?} vs {dense}");
+            let inflated = clearance(&c, &s.inflated(0.1).unwrap());
+            assert!((inflated.distance - (got.distance - 0.1).max(0.0)).abs() < 1e-12);
+        }
+        let hit = clearance(&c, &Shape::rectangle(C::new(5.0, 2.5), 1.0, 1.0, 0.0).unwrap());
+        assert!(hit.intersects);
+        // The first crossing lies on the boundary.
+        let s = Shape::rectangle(C::new(5.0, 2.5), 1.0, 1.0, 0.0).unwrap();
+        if let Shape::Polygon { polygon, .. } = &s {
+            assert!(polygon.boundary_distance(hit.point) < 1e-9);
+        }
+    }
+
+    #[test]
+    fn first_contact_is_first() {
+        let c = curve();
+        let s = Shape::circle(C::new(5.0, 3.8), 1.0).unwrap();
+        let (t, p) = first_contact(&c, &s, 0.5).unwrap();
+        assert!((s.distance_to_point(p) - 0.5).abs() < 1e-9);
+        for i in 0..1000 {
+            let u = t * i as f64 / 1000.0;
+            assert!(s.distance_to_point(c.point(u)) > 0.5 - 1e-9);
+        }
+        assert!(first_contact(&c, &Shape::circle(C::new(50.0, 4.0), 1.0).unwrap(), 0.5).is_none());
+        let r = Shape::rectangle(C::new(5.0, 3.0), 1.0, 1.0, 0.0).unwrap();
+        let (t, p) = first_contact(&c, &r, 0.2).unwrap();
+        assert!((r.distance_to_point(p) - 0.2).abs() < 1e-9, "{t} {p}");
+    }
+}
