@@ -6,6 +6,8 @@
 
 use crate::error::{PhError, PhResult};
 use crate::hermite::{self, Pose, Select};
+use crate::clearance::{self, Clearance};
+use crate::geometry::{Aabb, Shape};
 use crate::quintic::PlanarPH;
 use crate::C;
 use rayon::prelude::*;
@@ -152,6 +154,58 @@ pub fn sample_points(curves: &[PlanarPH], ts: &[f64], out: &mut [f64]) {
     });
 }
 
+/// Clearance of every curve from every obstacle, row-major `(N, K)`.
+/// With `cutoff`, pairs whose bounding boxes are farther apart than it are
+/// not computed exactly: their distance is reported as `+inf`.
+pub fn clearance_matrix(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Clearance> {
+    let k = shapes.len();
+    let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
+    let far = Clearance { distance: f64::INFINITY, t: 0.0, point: C::new(f64::NAN, f64::NAN), intersects: false };
+    let mut out = vec![far; curves.len() * k];
+    fill_chunks(&mut out, k.max(1), |i, row| {
+        let cb = Aabb::of_points(&curves[i].control_points());
+        for j in 0..k {
+            if let Some(c) = cutoff {
+                if cb.distance(&boxes[j]) > c {
+                    row[j].point = curves[i].point(0.0);
+                    continue;
+                }
+            }
+            row[j] = clearance::clearance(&curves[i], &shapes[j]);
+        }
+    });
+    out
+}
+
+/// Per curve, the nearest obstacle and its clearance (`None` without
+/// obstacles). Obstacles are visited in order of their bounding-box
+/// distance and the search stops once that bound exceeds the best found.
+pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape]) -> Vec<Option<(usize, Clearance)>> {
+    let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
+    map_indexed(curves.len(), |i| {
+        let cb = Aabb::of_points(&curves[i].control_points());
+        let mut order: Vec<(f64, usize)> = boxes.iter().enumerate().map(|(j, b)| (cb.distance(b), j)).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut best: Option<(usize, Clearance)> = None;
+        for (lb, j) in order {
+            if let Some((_, b)) = &best {
+                if lb > b.distance || b.intersects {
+                    break;
+                }
+            }
+            let c = clearance::clearance(&curves[i], &shapes[j]);
+            let better = match &best {
+                None => true,
+                Some((bj, b)) => c.distance < b.distance || (c.distance == b.distance && j < *bj),
+            };
+            if better {
+                best = Some((j, c));
+            }
+        }
+        best
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,6 +225,37 @@ mod tests {
         for i in (0..n).step_by(997) {
             let c = hermite::from_poses(&starts[i], &goals[i], None, None, Select::Rotation).unwrap();
             assert_eq!(c, many[i]);
+        }
+    }
+
+    #[test]
+    fn clearance_batches_match_single_queries() {
+        let starts: Vec<Pose> = (0..300).map(|i| Pose::new(0.0, i as f64 * 0.1, 0.2).unwrap()).collect();
+        let goals: Vec<Pose> = (0..300).map(|i| Pose::new(20.0, i as f64 * 0.05, -0.3).unwrap()).collect();
+        let curves = poses_batch(&starts, &goals, Magnitudes::Chord, Magnitudes::Chord, Select::Rotation).unwrap();
+        let shapes = vec![
+            Shape::circle(C::new(5.0, 30.0), 2.0).unwrap(),
+            Shape::rectangle(C::new(10.0, 5.0), 2.0, 3.0, 0.4).unwrap(),
+            Shape::circle(C::new(15.0, -5.0), 1.0).unwrap(),
+        ];
+        let m = clearance_matrix(&curves, &shapes, None);
+        let best = min_clearance(&curves, &shapes);
+        for (i, c) in curves.iter().enumerate() {
+            let mut lo = (usize::MAX, f64::INFINITY);
+            for (j, s) in shapes.iter().enumerate() {
+                let single = clearance::clearance(c, s);
+                assert_eq!(m[i * 3 + j], single);
+                if single.distance < lo.1 {
+                    lo = (j, single.distance);
+                }
+            }
+            let (bj, bc) = best[i].unwrap();
+            assert_eq!(bc.distance, lo.1);
+            assert_eq!(bj, lo.0);
+        }
+        let cut = clearance_matrix(&curves, &shapes, Some(1.0));
+        for (a, b) in cut.iter().zip(m.iter()) {
+            assert!(a.distance == b.distance || (a.distance.is_infinite() && b.distance > 1.0));
         }
     }
 

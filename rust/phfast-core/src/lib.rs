@@ -14,9 +14,12 @@ pub mod geometry;
 pub mod complex;
 pub mod error;
 pub mod hermite;
+pub mod offset;
+pub mod path;
 pub mod poly;
 pub mod quadrature;
 pub mod quintic;
+pub mod separation;
 
 pub use error::{PhError, PhResult};
 pub use hermite::{from_poses, hermite_all, hermite_select, Pose, Select};

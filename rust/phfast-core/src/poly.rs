@@ -158,6 +158,15 @@ fn quadratic_roots(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
     }
 }
 
+/// Bernstein coefficients on [0, 1] of the power-form polynomial `c`,
+/// expressed in degree `n >= c.len() - 1` (degree elevation included).
+pub fn power_to_bernstein(c: &[f64], n: usize) -> Vec<f64> {
+    assert!(n <= MAX_DEGREE && c.len() <= n + 1, "degree out of range");
+    let mut q = vec![0.0; n + 1];
+    q[..c.len()].copy_from_slice(c);
+    (0..=n).map(|k| (0..=k).map(|j| PASCAL[k][j] / PASCAL[n][j] * q[j]).sum()).collect()
+}
+
 /// Sign changes in a coefficient list, zeros skipped.
 fn variations(b: &[f64]) -> usize {
     let mut v = 0;

@@ -303,6 +303,16 @@ impl PlanarPH {
         PlanarPH { p0: rot_scale * self.p0 + shift, w: [root * self.w[0], root * self.w[1], root * self.w[2]] }
     }
 
+    /// The piece of the curve for `t` in `[t0, t1]`, reparameterised to
+    /// [0, 1]: again a PH quintic, with `w` restricted by blossoming and
+    /// scaled by `sqrt(t1 - t0)`.
+    pub fn sub_curve(&self, t0: f64, t1: f64) -> PlanarPH {
+        let [w0, w1, w2] = self.w;
+        let blossom = |a: f64, b: f64| w0 * ((1.0 - a) * (1.0 - b)) + w1 * ((1.0 - a) * b + a * (1.0 - b)) + w2 * (a * b);
+        let k = (t1 - t0).sqrt();
+        PlanarPH { p0: self.point(t0), w: [blossom(t0, t0) * k, blossom(t0, t1) * k, blossom(t1, t1) * k] }
+    }
+
     /// The same curve traversed backwards: `r(1 - t)`.
     pub fn reversed(&self) -> PlanarPH {
         // r'(1-t) reversed = -w(1-t)^2 = (i w(1-t))^2
@@ -514,6 +524,17 @@ mod tests {
         assert!((q.value / (2.0 * PI) - c.rotation_index()).abs() < 1e-9);
         let qs = quadrature::integrate(|t| curvature_from(&der, t) * c.speed(t), 0.0, 1.0, 1e-13, 0.0, 4000);
         assert!((qs.value - c.turning().0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn sub_curve_traces_the_same_points() {
+        let c = sample();
+        let s = c.sub_curve(0.2, 0.7);
+        for i in 0..=10 {
+            let u = i as f64 / 10.0;
+            assert!((s.point(u) - c.point(0.2 + 0.5 * u)).norm() < 1e-13);
+        }
+        assert!((s.length() - (c.arc_length(0.7) - c.arc_length(0.2))).abs() < 1e-13);
     }
 
     #[test]

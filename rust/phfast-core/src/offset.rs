@@ -1,0 +1,84 @@
+//! Exact offsets of PH quintics.
+//!
+//! The unit normal of a PH curve is rational, `n = i r' / sigma`, so the
+//! offset at signed distance `d` (positive to the left) is the rational
+//! curve `r_d = (sigma r + i d r') / sigma` of degree 9 (Farouki & Neff).
+//! It is returned in homogeneous Bézier form: weights (the speed raised to
+//! degree 9) and points.
+
+use crate::error::{invalid, PhResult};
+use crate::poly::power_to_bernstein;
+use crate::quintic::PlanarPH;
+use crate::C;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RationalOffset {
+    pub distance: f64,
+    /// Bézier weights `w_k` (all > 0 for a regular curve).
+    pub weights: [f64; 10],
+    /// Bézier control points `P_k`.
+    pub points: [C; 10],
+}
+
+impl RationalOffset {
+    pub fn new(curve: &PlanarPH, d: f64) -> PhResult<RationalOffset> {
+        if !d.is_finite() {
+            return invalid(format!("offset distance must be finite, got {d}"));
+        }
+        if !curve.is_regular() {
+            return invalid("the offset of a curve through a stationary point is undefined");
+        }
+        let r = curve.power_coefficients();
+        let sigma = curve.derived().d;
+        let h = [r[1], r[2] * 2.0, r[3] * 3.0, r[4] * 4.0, r[5] * 5.0];
+        // Numerator sigma r + i d r' (degree 9), power form.
+        let mut num = [C::new(0.0, 0.0); 10];
+        for (i, s) in sigma.iter().enumerate() {
+            for (j, rj) in r.iter().enumerate() {
+                num[i + j] += rj * *s;
+            }
+        }
+        for (j, hj) in h.iter().enumerate() {
+            num[j] += C::new(0.0, d) * hj;
+        }
+        let w = power_to_bernstein(&sigma, 9);
+        let nx = power_to_bernstein(&num.map(|z| z.re), 9);
+        let ny = power_to_bernstein(&num.map(|z| z.im), 9);
+        let weights: [f64; 10] = std::array::from_fn(|k| w[k]);
+        let points: [C; 10] = std::array::from_fn(|k| C::new(nx[k], ny[k]) / w[k]);
+        Ok(RationalOffset { distance: d, weights, points })
+    }
+
+    /// Point of the offset curve at `t` (rational de Casteljau).
+    pub fn point(&self, t: f64) -> C {
+        let mut hw = self.weights;
+        let mut hp: [C; 10] = std::array::from_fn(|k| self.points[k] * self.weights[k]);
+        for r in (1..10).rev() {
+            for i in 0..r {
+                hw[i] += (hw[i + 1] - hw[i]) * t;
+                hp[i] = hp[i] + (hp[i + 1] - hp[i]) * t;
+            }
+        }
+        hp[0] / hw[0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hermite::{hermite_select, Select};
+
+    #[test]
+    fn offset_is_the_curve_moved_along_its_normal() {
+        let c = hermite_select(C::new(0.0, 0.0), C::new(6.0, 2.0), C::new(5.0, 4.0), C::new(6.0, -3.0), Select::Rotation).unwrap();
+        for d in [-0.7, 0.3, 1.5] {
+            let o = RationalOffset::new(&c, d).unwrap();
+            assert!(o.weights.iter().all(|w| *w > 0.0));
+            for i in 0..=20 {
+                let t = i as f64 / 20.0;
+                let expect = c.point(t) + c.normal(t) * d;
+                assert!((o.point(t) - expect).norm() < 1e-12 * (1.0 + expect.norm()), "{t} {d}");
+            }
+        }
+    }
+}
