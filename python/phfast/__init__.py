@@ -1,8 +1,9 @@
 """phfast: Rust-accelerated Pythagorean-hodograph (PH) path planning.
 
 Planar PH quintics with exact arc length, curvature, bending energy and
-curvature bound, first-order Hermite interpolation between poses, and batch
-APIs over numpy arrays. Units: metres, radians, 1/m.
+curvature bound, first-order Hermite interpolation between poses, exact
+clearance to obstacles, certified separation between paths and vehicles, and
+batch APIs over numpy arrays. Units: metres, radians, 1/m.
 
 Quick tour::
 
@@ -11,6 +12,7 @@ Quick tour::
     goal = phfast.Pose.from_degrees(17, 40, 60)
     c = phfast.PHQuintic.from_poses(start, goal)
     c.length, c.max_curvature, c.bending_energy
+    c.clearance(phfast.Rectangle((15.5, 23), 6, 2))
 """
 
 from __future__ import annotations
@@ -18,22 +20,52 @@ from __future__ import annotations
 from .errors import InvalidInputError, PhFastError
 from ._core import (
     PARALLEL_THRESHOLD,
+    Clearance,
+    MovingClearance,
+    PHPath,
     PHQuintic,
     Pose,
     QuinticBatch,
+    RationalOffset,
+    Separation,
+    TimedSeparation,
+    clearance_matrix,
     hermite_batch,
+    min_clearance,
+    path_distance,
     poses_batch,
+    separation_matrix,
+    timed_separation,
 )
+from .geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle, moving_clearance
 
 __all__ = [
     "PARALLEL_THRESHOLD",
+    "Circle",
+    "Clearance",
     "InvalidInputError",
+    "MovingClearance",
+    "MovingObstacle",
+    "Obstacle",
+    "PHPath",
     "PHQuintic",
     "PhFastError",
+    "Polygon",
     "Pose",
     "QuinticBatch",
+    "RationalOffset",
+    "Rectangle",
+    "Separation",
+    "TimedSeparation",
+    "as_obstacle",
+    "clearance_matrix",
     "hermite_batch",
+    "min_clearance",
+    "moving_clearance",
+    "path_distance",
     "poses_batch",
+    "separation_matrix",
+    "timed_separation",
 ]
 
 __version__ = "0.1.0"

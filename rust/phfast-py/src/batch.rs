@@ -24,6 +24,10 @@ pub struct PyBatch {
 }
 
 impl PyBatch {
+    pub fn curves(&self) -> &[PlanarPH] {
+        &self.curves
+    }
+
     pub fn new(curves: Vec<PlanarPH>) -> Self {
         PyBatch {
             curves,

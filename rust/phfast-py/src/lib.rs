@@ -6,8 +6,12 @@ mod batch;
 mod convert;
 mod errors;
 mod params;
+mod path;
 mod pose;
+mod queries;
 mod quintic;
+mod results;
+mod shapes;
 
 use pyo3::prelude::*;
 
@@ -18,6 +22,19 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::PyBatch>()?;
     m.add_function(wrap_pyfunction!(batch::hermite_batch, m)?)?;
     m.add_function(wrap_pyfunction!(batch::poses_batch, m)?)?;
+    m.add_class::<shapes::PyShape>()?;
+    m.add_class::<path::PyPath>()?;
+    m.add_class::<results::PyClearance>()?;
+    m.add_class::<results::PySeparation>()?;
+    m.add_class::<results::PyTimedSeparation>()?;
+    m.add_class::<results::PyMovingClearance>()?;
+    m.add_class::<queries::PyOffset>()?;
+    m.add_function(wrap_pyfunction!(queries::clearance_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(queries::min_clearance, m)?)?;
+    m.add_function(wrap_pyfunction!(queries::path_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(queries::timed_separation, m)?)?;
+    m.add_function(wrap_pyfunction!(queries::separation_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(queries::moving_clearance, m)?)?;
     m.add("PARALLEL_THRESHOLD", phfast_core::batch::PARALLEL_THRESHOLD)?;
     Ok(())
 }

@@ -323,6 +323,41 @@ impl PyQuintic {
         PyArray1::from_vec(py, out).reshape([n, 2])
     }
 
+    /// Exact clearance from ``obstacle`` (``Circle``, ``Rectangle``,
+    /// ``Polygon``): distance (m, 0 if they touch or cross), parameter and
+    /// point where it is reached.
+    fn clearance(&self, obstacle: &Bound<'_, PyAny>) -> PyResult<crate::results::PyClearance> {
+        let s = crate::shapes::extract(obstacle, "obstacle")?;
+        let c = guarded(|| phfast_core::clearance::clearance(&self.curve, &s))?;
+        Ok(crate::results::PyClearance::new(&c, 0, self.curve.arc_length(c.t)))
+    }
+
+    /// First parameter where the curve comes within ``margin`` (m) of the
+    /// obstacle, with the point there: ``(t, (x, y))``, or None.
+    #[pyo3(signature = (obstacle, margin = 0.0))]
+    fn first_contact(&self, obstacle: &Bound<'_, PyAny>, margin: f64) -> PyResult<Option<(f64, (f64, f64))>> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(invalid_input(format!("margin must be finite and >= 0, got {margin}")));
+        }
+        let s = crate::shapes::extract(obstacle, "obstacle")?;
+        Ok(guarded(|| phfast_core::clearance::first_contact(&self.curve, &s, margin))?.map(|(t, p)| (t, (p.re, p.im))))
+    }
+
+    /// The exact offset curve at signed distance ``d`` (m, positive = left).
+    fn offset(&self, d: &Bound<'_, PyAny>) -> PyResult<crate::queries::PyOffset> {
+        let d = convert::real(d, "d")?;
+        crate::queries::offset_of(&self.curve, d)
+    }
+
+    /// The piece for ``t0 <= t <= t1`` reparameterised to [0, 1] (exact).
+    fn sub_curve(&self, t0: &Bound<'_, PyAny>, t1: &Bound<'_, PyAny>) -> PyResult<PyQuintic> {
+        let (a, b) = (convert::real(t0, "t0")?, convert::real(t1, "t1")?);
+        if !(0.0 <= a && a < b && b <= 1.0) {
+            return Err(invalid_input(format!("sub_curve needs 0 <= t0 < t1 <= 1, got t0 = {a}, t1 = {b}")));
+        }
+        Ok(PyQuintic::wrap(self.curve.sub_curve(a, b)))
+    }
+
     /// The same curve traversed from end to start.
     fn reversed(&self) -> PyQuintic {
         PyQuintic::wrap(self.curve.reversed())

@@ -1,0 +1,276 @@
+"""Obstacles: frozen value objects backed by exact shapes in the Rust core.
+
+All coordinates and sizes are in metres, angles in radians. Every obstacle
+has ``enclosing_circle()`` (the paper's enclosing circle: centre and radius
+``r_d``), ``inflated(d)`` (grown by ``d`` metres in every direction; a
+polygon becomes a rounded polygon), ``distance_to(point)`` and
+``contains(point)``. Polygons may be convex or not, but must be simple.
+shapely polygons are accepted by :func:`as_obstacle` / ``Polygon.from_shapely``
+when shapely is installed (it is not a dependency).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Union
+
+import numpy as np
+
+from . import _core
+from .errors import InvalidInputError
+
+__all__ = ["Circle", "Rectangle", "Polygon", "MovingObstacle", "Obstacle", "as_obstacle", "moving_clearance"]
+
+
+def _real(value: Any, name: str) -> float:
+    """A finite real number (bool, str, None and NaN refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise InvalidInputError(f"{name} must be finite, got {v}")
+    return v
+
+
+def _point(value: Any, name: str) -> tuple[float, float]:
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be an (x, y) pair, got {value!r}")
+    try:
+        x, y = value
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an (x, y) pair, got {value!r}") from None
+    return (_real(x, f"{name}[0]"), _real(y, f"{name}[1]"))
+
+
+def _set(obj: Any, name: str, value: Any) -> None:
+    object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True)
+class Circle:
+    """A disk: ``center`` (x, y) and ``radius`` > 0 (m)."""
+
+    center: tuple[float, float]
+    radius: float
+    _shape: _core.Shape = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        _set(self, "center", _point(self.center, "center"))
+        _set(self, "radius", _real(self.radius, "radius"))
+        _set(self, "_shape", _core.Shape.circle(self.center, self.radius))
+
+    def enclosing_circle(self) -> tuple[tuple[float, float], float]:
+        return self.center, self.radius
+
+    def inflated(self, d: float) -> Circle:
+        d = _real(d, "d")
+        if d < 0:
+            raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
+        return Circle(self.center, self.radius + d)
+
+    def distance_to(self, point: Sequence[float]) -> float:
+        return self._shape.distance_to_point(point)
+
+    def contains(self, point: Sequence[float]) -> bool:
+        return self.distance_to(point) == 0.0
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        return self._shape.bounds
+
+    def translated(self, dx: float, dy: float) -> Circle:
+        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
+
+
+class _PolygonalMixin:
+    """Shared behaviour of Rectangle and Polygon (both hold ``rounding``)."""
+
+    _shape: _core.Shape
+    rounding: float
+
+    def enclosing_circle(self) -> tuple[tuple[float, float], float]:
+        """Smallest circle enclosing the (rounded) polygon."""
+        return self._shape.enclosing_circle()
+
+    def distance_to(self, point: Sequence[float]) -> float:
+        return self._shape.distance_to_point(point)
+
+    def contains(self, point: Sequence[float]) -> bool:
+        return self.distance_to(point) == 0.0
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        return self._shape.bounds
+
+    def _rounding_plus(self, d: float) -> float:
+        d = _real(d, "d")
+        if d < 0:
+            raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
+        return self.rounding + d
+
+
+@dataclass(frozen=True)
+class Rectangle(_PolygonalMixin):
+    """A ``width`` x ``height`` rectangle (m) centred at ``center``, rotated by
+    ``angle`` (radians, counter-clockwise); ``rounding`` (m) is an inflation."""
+
+    center: tuple[float, float]
+    width: float
+    height: float
+    angle: float = 0.0
+    rounding: float = 0.0
+    _shape: _core.Shape = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        _set(self, "center", _point(self.center, "center"))
+        for name in ("width", "height", "angle", "rounding"):
+            _set(self, name, _real(getattr(self, name), name))
+        if self.rounding < 0:
+            raise InvalidInputError(f"rounding must be >= 0, got {self.rounding}")
+        base = _core.Shape.rectangle(self.center, self.width, self.height, self.angle)
+        _set(self, "_shape", base.inflated(self.rounding) if self.rounding else base)
+
+    @property
+    def vertices(self) -> np.ndarray:
+        """Corners, counter-clockwise, ``(4, 2)`` (m)."""
+        return self._shape.vertices
+
+    def inflated(self, d: float) -> Rectangle:
+        return Rectangle(self.center, self.width, self.height, self.angle, self._rounding_plus(d))
+
+    def translated(self, dx: float, dy: float) -> Rectangle:
+        return Rectangle((self.center[0] + dx, self.center[1] + dy), self.width, self.height, self.angle, self.rounding)
+
+
+@dataclass(frozen=True)
+class Polygon(_PolygonalMixin):
+    """A simple polygon (convex or not) from ``vertices`` ``(n, 2)`` (m).
+    Fewer than 3 vertices, zero area or self-intersection is an
+    ``InvalidInputError``. ``rounding`` (m) is an inflation."""
+
+    vertices: tuple[tuple[float, float], ...]
+    rounding: float = 0.0
+    _shape: _core.Shape = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.vertices, (str, bytes)):
+            raise TypeError("vertices must be a sequence of (x, y) pairs")
+        try:
+            raw = list(self.vertices)
+        except TypeError:
+            raise TypeError(f"vertices must be a sequence of (x, y) pairs, got {self.vertices!r}") from None
+        pts = [_point(v, f"vertices[{i}]") for i, v in enumerate(raw)]
+        _set(self, "rounding", _real(self.rounding, "rounding"))
+        if self.rounding < 0:
+            raise InvalidInputError(f"rounding must be >= 0, got {self.rounding}")
+        base = _core.Shape.polygon(np.array(pts, dtype=float).reshape(-1, 2))
+        # Stored as the core keeps them: counter-clockwise, closing vertex dropped.
+        _set(self, "vertices", tuple((float(x), float(y)) for x, y in base.vertices))
+        _set(self, "_shape", base.inflated(self.rounding) if self.rounding else base)
+
+    @property
+    def center(self) -> tuple[float, float]:
+        """Area centroid (m)."""
+        v = np.asarray(self._shape.vertices)
+        x, y = v[:, 0], v[:, 1]
+        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        cr = x * yn - xn * y
+        a = cr.sum() / 2
+        return (float(((x + xn) * cr).sum() / (6 * a)), float(((y + yn) * cr).sum() / (6 * a)))
+
+    def inflated(self, d: float) -> Polygon:
+        return Polygon(self.vertices, self._rounding_plus(d))
+
+    def translated(self, dx: float, dy: float) -> Polygon:
+        return Polygon(tuple((x + dx, y + dy) for x, y in self.vertices), self.rounding)
+
+    @classmethod
+    def from_shapely(cls, geom: Any) -> Polygon:
+        """From a shapely ``Polygon`` (exterior ring; holes are refused)."""
+        if getattr(geom, "geom_type", None) != "Polygon":
+            raise TypeError(f"expected a shapely Polygon, got {type(geom).__name__}")
+        if len(geom.interiors):
+            raise InvalidInputError("polygons with holes are not supported")
+        return cls(tuple(geom.exterior.coords))
+
+
+Obstacle = Union[Circle, Rectangle, Polygon]
+
+
+def as_obstacle(obj: Any) -> Obstacle:
+    """An obstacle from a phfast obstacle or a shapely Polygon."""
+    if isinstance(obj, (Circle, Rectangle, Polygon)):
+        return obj
+    if getattr(obj, "geom_type", None) == "Polygon":
+        return Polygon.from_shapely(obj)
+    raise TypeError(f"not an obstacle: {type(obj).__name__}")
+
+
+@dataclass(frozen=True)
+class MovingObstacle:
+    """An obstacle moving by translation: with constant ``velocity`` (vx, vy)
+    in m/s from its given place at time 0, or through timed ``waypoints``
+    ``[(time_s, (x, y)), ...]`` of its centre (piecewise linear; held still
+    before the first and after the last)."""
+
+    shape: Obstacle
+    velocity: tuple[float, float] | None = None
+    waypoints: tuple[tuple[float, tuple[float, float]], ...] | None = None
+
+    def __post_init__(self) -> None:
+        _set(self, "shape", as_obstacle(self.shape))
+        if (self.velocity is None) == (self.waypoints is None):
+            raise InvalidInputError("give exactly one of velocity or waypoints")
+        if self.velocity is not None:
+            _set(self, "velocity", _point(self.velocity, "velocity"))
+        else:
+            wps = []
+            for i, wp in enumerate(self.waypoints or ()):
+                try:
+                    t, p = wp
+                except (TypeError, ValueError):
+                    raise InvalidInputError(f"waypoints[{i}] must be (time, (x, y)), got {wp!r}") from None
+                wps.append((_real(t, f"waypoints[{i}].time"), _point(p, f"waypoints[{i}].position")))
+            if not wps:
+                raise InvalidInputError("waypoints must not be empty")
+            if any(b[0] <= a[0] for a, b in zip(wps, wps[1:])):
+                raise InvalidInputError("waypoint times must increase strictly")
+            _set(self, "waypoints", tuple(wps))
+
+    def offsets(self, horizon: float) -> np.ndarray:
+        """The translation of ``shape`` over time as ``(M, 3)`` rows
+        ``time, dx, dy`` covering ``[0, horizon]`` seconds."""
+        if self.velocity is not None:
+            h = max(float(horizon), 1e-9)
+            vx, vy = self.velocity
+            return np.array([[0.0, 0.0, 0.0], [h, vx * h, vy * h]])
+        cx, cy = self.shape.center
+        return np.array([[t, x - cx, y - cy] for t, (x, y) in self.waypoints or ()], dtype=float)
+
+    def position_offset(self, time: float) -> tuple[float, float]:
+        """Translation (m) of the shape at ``time`` (s)."""
+        o = self.offsets(max(time, 1e-9))
+        ts = o[:, 0]
+        return (float(np.interp(time, ts, o[:, 1])), float(np.interp(time, ts, o[:, 2])))
+
+    def at(self, time: float) -> Obstacle:
+        """The obstacle where it is at ``time`` (s)."""
+        dx, dy = self.position_offset(_real(time, "time"))
+        return self.shape.translated(dx, dy)
+
+
+def moving_clearance(
+    path: Any, speed: float, obstacle: MovingObstacle, s0: float = 0.0, tol: float | None = None
+) -> _core.MovingClearance:
+    """Closest approach of a vehicle flying ``path`` (PHPath or PHQuintic) at
+    ``speed`` (m/s) from arc length ``s0`` (m) to a moving obstacle, over the
+    rest of its flight; certified to ``tol`` (m, default 1e-6 of the scene)."""
+    if not isinstance(obstacle, MovingObstacle):
+        raise TypeError(f"obstacle must be a MovingObstacle, got {type(obstacle).__name__}")
+    speed = _real(speed, "speed")
+    if speed <= 0:
+        raise InvalidInputError(f"speed must be > 0, got {speed}")
+    horizon = (path.length - _real(s0, "s0")) / speed
+    return _core.moving_clearance(path, speed, obstacle.shape, obstacle.offsets(horizon), s0, tol)

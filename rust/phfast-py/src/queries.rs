@@ -1,0 +1,235 @@
+//! Batch clearance, separation between paths and vehicles, moving
+//! obstacles and offsets: argument conversion and GIL release around the
+//! core's certified searches.
+
+use crate::convert;
+use crate::errors::{core, guarded, invalid_input, type_error};
+use crate::path;
+use crate::quintic::PyQuintic;
+use crate::results::{PyMovingClearance, PySeparation, PyTimedSeparation};
+use crate::shapes;
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use phfast_core::offset::RationalOffset;
+use phfast_core::path::Path;
+use phfast_core::separation::{self, Flight, Trajectory};
+use phfast_core::{batch, PlanarPH, C};
+use pyo3::prelude::*;
+
+/// Default relative tolerance of the certified searches (of the scene size).
+pub const REL_TOL: f64 = 1e-9;
+const MAX_NODES: usize = 2_000_000;
+
+/// Curves from a QuinticBatch, a PHQuintic, or a sequence of PHQuintic.
+fn curves(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<PlanarPH>> {
+    if let Ok(b) = obj.cast::<crate::batch::PyBatch>() {
+        return Ok(b.get().curves().to_vec());
+    }
+    if let Ok(q) = obj.cast::<PyQuintic>() {
+        return Ok(vec![q.get().curve]);
+    }
+    let it = obj.try_iter().map_err(|_| type_error(format!("{name} must be a QuinticBatch or a sequence of PHQuintic")))?;
+    it.enumerate()
+        .map(|(i, o)| {
+            let o = o?;
+            o.cast::<PyQuintic>()
+                .map(|q| q.get().curve)
+                .map_err(|_| type_error(format!("{name}[{i}] must be a PHQuintic")))
+        })
+        .collect()
+}
+
+fn tolerance(tol: Option<f64>, scale: f64, name: &str) -> PyResult<f64> {
+    match tol {
+        None => Ok(REL_TOL * scale.max(1.0)),
+        Some(t) if t.is_finite() && t > 0.0 => Ok(t),
+        Some(t) => Err(invalid_input(format!("{name} must be finite and > 0, got {t}"))),
+    }
+}
+
+fn path_scale(p: &Path) -> f64 {
+    p.length() + p.segments()[0].p0.norm()
+}
+
+/// Clearance (m) of every curve from every obstacle: an ``(N, K)`` float64
+/// array, exact. With ``cutoff`` (m), pairs whose bounding boxes are farther
+/// apart than it are skipped and reported as ``inf``.
+#[pyfunction]
+#[pyo3(signature = (curves, obstacles, cutoff = None))]
+pub fn clearance_matrix<'py>(
+    py: Python<'py>,
+    curves: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+    cutoff: Option<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let cs = self::curves(curves, "curves")?;
+    let ss = shapes::extract_list(obstacles, "obstacles")?;
+    if let Some(c) = cutoff {
+        if !(c >= 0.0) {
+            return Err(invalid_input(format!("cutoff must be >= 0, got {c}")));
+        }
+    }
+    let (n, k) = (cs.len(), ss.len());
+    let d: Vec<f64> = py.detach(|| guarded(|| batch::clearance_matrix(&cs, &ss, cutoff).iter().map(|c| c.distance).collect()))?;
+    PyArray1::from_vec(py, d).reshape([n, k])
+}
+
+/// Per curve, the smallest clearance (m) over ``obstacles`` and the index of
+/// the nearest one: ``(distances (N,), indices (N,))``; without obstacles
+/// the distance is ``inf`` and the index -1.
+#[pyfunction]
+pub fn min_clearance<'py>(
+    py: Python<'py>,
+    curves: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>)> {
+    let cs = self::curves(curves, "curves")?;
+    let ss = shapes::extract_list(obstacles, "obstacles")?;
+    let r = py.detach(|| guarded(|| batch::min_clearance(&cs, &ss)))?;
+    let d = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(_, c)| c.distance).unwrap_or(f64::INFINITY)));
+    let i = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(j, _)| j as i64).unwrap_or(-1)));
+    Ok((d, i))
+}
+
+/// Minimum distance in space between two paths (or curves), certified to
+/// ``tol`` (m; default 1e-9 of the scene size).
+#[pyfunction]
+#[pyo3(signature = (a, b, tol = None))]
+pub fn path_distance(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<PySeparation> {
+    let (pa, pb) = (path::extract(a, "a")?, path::extract(b, "b")?);
+    let tol = tolerance(tol, path_scale(&pa).max(path_scale(&pb)), "tol")?;
+    py.detach(|| core(|| separation::path_distance(&pa, &pb, tol, MAX_NODES))).map(PySeparation::from)
+}
+
+/// Minimum distance between two vehicles flying paths ``a`` and ``b`` at
+/// constant speeds (m/s) from arc lengths ``s0_a``, ``s0_b`` (m) at the same
+/// start time, over their common flight time; certified to ``tol`` (m).
+#[pyfunction]
+#[pyo3(signature = (a, speed_a, b, speed_b, s0_a = 0.0, s0_b = 0.0, tol = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn timed_separation(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    speed_a: f64,
+    b: &Bound<'_, PyAny>,
+    speed_b: f64,
+    s0_a: f64,
+    s0_b: f64,
+    tol: Option<f64>,
+) -> PyResult<PyTimedSeparation> {
+    let (pa, pb) = (path::extract(a, "a")?, path::extract(b, "b")?);
+    let tol = tolerance(tol, path_scale(&pa).max(path_scale(&pb)), "tol")?;
+    let fa = Flight { path: &pa, s0: s0_a, speed: speed_a };
+    let fb = Flight { path: &pb, s0: s0_b, speed: speed_b };
+    py.detach(|| core(|| separation::timed_separation(fa, fb, tol, MAX_NODES))).map(PyTimedSeparation::from)
+}
+
+/// Pairwise minimum separations (m) of vehicles flying ``paths`` at
+/// ``speeds`` (m/s), all starting together: a symmetric ``(n, n)`` array with
+/// ``inf`` on the diagonal. Pairs run in parallel without the GIL.
+#[pyfunction]
+#[pyo3(signature = (paths, speeds, tol = None))]
+pub fn separation_matrix<'py>(
+    py: Python<'py>,
+    paths: &Bound<'py, PyAny>,
+    speeds: &Bound<'py, PyAny>,
+    tol: Option<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let ps: Vec<Path> = paths
+        .try_iter()
+        .map_err(|_| type_error("paths must be a sequence of PHPath"))?
+        .enumerate()
+        .map(|(i, o)| path::extract(&o?, &format!("paths[{i}]")))
+        .collect::<PyResult<_>>()?;
+    let v = convert::array(speeds, "speeds")?;
+    let v: Vec<f64> = v.as_array().iter().copied().collect();
+    if v.len() != ps.len() {
+        return Err(invalid_input(format!("{} speeds for {} paths", v.len(), ps.len())));
+    }
+    let n = ps.len();
+    let scale = ps.iter().map(path_scale).fold(1.0, f64::max);
+    let tol = tolerance(tol, scale, "tol")?;
+    let pairs: Vec<(usize, usize)> = (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect();
+    let res = py.detach(|| {
+        guarded(|| {
+            batch::map_indexed(pairs.len(), |k| {
+                let (i, j) = pairs[k];
+                separation::timed_separation(
+                    Flight { path: &ps[i], s0: 0.0, speed: v[i] },
+                    Flight { path: &ps[j], s0: 0.0, speed: v[j] },
+                    tol,
+                    MAX_NODES,
+                )
+            })
+        })
+    })?;
+    let mut m = vec![f64::INFINITY; n * n];
+    for (k, r) in res.into_iter().enumerate() {
+        let d = core(|| r)?.distance;
+        let (i, j) = pairs[k];
+        m[i * n + j] = d;
+        m[j * n + i] = d;
+    }
+    PyArray1::from_vec(py, m).reshape([n, n])
+}
+
+/// Closest approach of a vehicle flying ``path`` at ``speed`` (m/s) from arc
+/// length ``s0`` to ``obstacle`` translated by the piecewise-linear
+/// ``offsets`` (an ``(M, 3)`` array of ``time, dx, dy``; times increasing),
+/// certified to ``tol`` (m; default 1e-6 of the scene size: the distance is
+/// only Lipschitz in time, so tighter tolerances cost much more).
+#[pyfunction]
+#[pyo3(signature = (path, speed, obstacle, offsets, s0 = 0.0, tol = None))]
+pub fn moving_clearance(
+    py: Python<'_>,
+    path: &Bound<'_, PyAny>,
+    speed: f64,
+    obstacle: &Bound<'_, PyAny>,
+    offsets: &Bound<'_, PyAny>,
+    s0: f64,
+    tol: Option<f64>,
+) -> PyResult<PyMovingClearance> {
+    let p = path::extract(path, "path")?;
+    let s = shapes::extract(obstacle, "obstacle")?;
+    let knots: Vec<(f64, C)> = convert::rows::<3>(offsets, "offsets")?.into_iter().map(|[t, x, y]| (t, C::new(x, y))).collect();
+    let traj = core(|| Trajectory::new(knots))?;
+    let tol = match tol {
+        None => 1e-6 * path_scale(&p).max(s.scale()),
+        Some(t) => tolerance(Some(t), 1.0, "tol")?,
+    };
+    let fl = Flight { path: &p, s0, speed };
+    py.detach(|| core(|| separation::moving_clearance(fl, &s, &traj, tol, MAX_NODES))).map(PyMovingClearance::from)
+}
+
+/// The exact offset of a PH quintic at signed distance ``d`` (m, positive to
+/// the left): a rational Bézier curve of degree 9.
+#[pyclass(name = "RationalOffset", module = "phfast", frozen)]
+pub struct PyOffset(pub RationalOffset);
+
+#[pymethods]
+impl PyOffset {
+    /// Signed offset distance (m).
+    #[getter]
+    fn distance(&self) -> f64 {
+        self.0.distance
+    }
+    /// Bézier weights ``(10,)``.
+    #[getter]
+    fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.0.weights)
+    }
+    /// Bézier control points ``(10, 2)`` (m).
+    #[getter]
+    fn points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let flat: Vec<f64> = self.0.points.iter().flat_map(|z| [z.re, z.im]).collect();
+        PyArray1::from_vec(py, flat).reshape([10, 2])
+    }
+    /// Point of the offset curve at ``t`` (float or array).
+    fn point<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::vector(t, "t", |x| self.0.point(x))
+    }
+}
+
+pub fn offset_of(curve: &PlanarPH, d: f64) -> PyResult<PyOffset> {
+    core(|| RationalOffset::new(curve, d)).map(PyOffset)
+}
+
