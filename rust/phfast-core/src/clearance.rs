@@ -62,16 +62,41 @@ impl CurvePolys {
         poly::roots_in(&g, 0.0, 1.0)
     }
 
-    /// Roots of |r(t) - v|^2 - m^2 (degree 10).
-    fn point_reach(&self, v: C, m: f64) -> poly::Roots {
+    /// `|r(t) - v|^2` in power form (degree 10).
+    fn dist2_poly(&self, v: C) -> [f64; 11] {
         let mut g = [0.0f64; 11];
         for (k, rk) in self.r.iter().enumerate() {
             let rk = if k == 0 { rk - v } else { *rk };
-            for (j, rj) in self.r.iter().enumerate() {
+            for (j, rj) in self.r.iter().enumerate().skip(k) {
                 let rj = if j == 0 { rj - v } else { *rj };
-                g[k + j] += (rk.conj() * rj).re;
+                let f = if j == k { 1.0 } else { 2.0 };
+                g[k + j] += f * (rk.conj() * rj).re;
             }
         }
+        g
+    }
+
+    /// Lower bound on `|r(t) - v|` over [0, 1]: the square root of the
+    /// smallest Bernstein coefficient of `|r - v|^2` (convex-hull property).
+    fn point_lower_bound(&self, v: C) -> f64 {
+        let b = poly::power_to_bernstein(&self.dist2_poly(v), 10);
+        b.iter().fold(f64::INFINITY, |m, x| m.min(*x)).max(0.0).sqrt()
+    }
+
+    /// Lower bound on the distance from the curve to the line through `a`
+    /// along `e` (0 when the curve may cross it).
+    fn line_lower_bound(&self, a: C, e: C) -> f64 {
+        let mut g: [f64; 6] = std::array::from_fn(|k| (e.conj() * self.r[k]).im);
+        g[0] -= (e.conj() * a).im;
+        let b = poly::power_to_bernstein(&g, 5);
+        let (lo, hi) = b.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(*x), h.max(*x)));
+        let m = if lo > 0.0 { lo } else if hi < 0.0 { -hi } else { 0.0 };
+        m / e.norm()
+    }
+
+    /// Roots of |r(t) - v|^2 - m^2 (degree 10).
+    fn point_reach(&self, v: C, m: f64) -> poly::Roots {
+        let mut g = self.dist2_poly(v);
         g[0] -= m * m;
         poly::roots_in(&g, 0.0, 1.0)
     }
@@ -161,19 +186,30 @@ fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rou
     if let Some(t) = first_crossing(cp, poly) {
         return Clearance { distance: 0.0, t, point: curve.point(t), intersects: true };
     }
-    // The curve lies outside: minimise the distance to the boundary.
+    // The curve lies outside: minimise the distance to the boundary. A few
+    // samples give an upper bound that lets most features be skipped.
     let mut best = (f64::INFINITY, 0.0);
-    for t in [0.0, 0.5, 1.0] {
+    for k in 0..=8 {
+        let t = k as f64 / 8.0;
         let d = poly.boundary_distance(curve.point(t));
         if d < best.0 {
             best = (d, t);
         }
     }
+    // Vertices in order of a cheap lower bound; the rest once it exceeds the best.
     let verts = poly.vertices();
-    for &v in verts {
-        if cp.aabb.distance_to_point(v) >= best.0 {
-            continue;
+    let mut order: Vec<(f64, usize)> = verts
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| cp.aabb.distance_to_point(**v) < best.0)
+        .map(|(i, v)| (cp.point_lower_bound(*v), i))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (lb, i) in order {
+        if lb >= best.0 {
+            break;
         }
+        let v = verts[i];
         for &t in cp.point_critical(v).as_slice() {
             let d = (curve.point(t) - v).norm();
             if d < best.0 {
@@ -186,6 +222,9 @@ fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rou
             continue;
         }
         let e = b - a;
+        if cp.line_lower_bound(a, e) >= best.0 {
+            continue;
+        }
         for &t in cp.parallel(e).as_slice() {
             let p = curve.point(t);
             let u = edge_param(p, a, e);
