@@ -282,13 +282,16 @@ impl PlanarPH {
         if !self.is_regular() {
             return (f64::INFINITY, 0.0);
         }
-        let w = self.w;
+        // Integrate for the curve scaled by k^2 (k a power of two, exact),
+        // whose energy is the original's divided by k^2: no under/overflow.
+        let k = pow2_normaliser(&self.w);
+        let w = [self.w[0] * k, self.w[1] * k, self.w[2] * k];
         let f = |t: f64| {
             let (nt, dt) = numerator_and_speed(&w, t);
             4.0 * nt * nt / (dt * dt * dt)
         };
         let r = quadrature::integrate(f, 0.0, 1.0, ENERGY_REL_TOL, 0.0, 4096);
-        (r.value, r.error_bound)
+        (r.value * k * k, r.error_bound * k * k)
     }
 
     /// Bending energy `integral kappa^2 ds` (1/m).
@@ -324,14 +327,34 @@ impl PlanarPH {
 /// Signed curvature from `w(t)` and `w'(t)` evaluated in Bernstein form.
 /// Evaluating the expanded polynomials `N`, `D` instead loses accuracy near
 /// a (near-)cusp, where `|w|^2` cancels.
+///
+/// `w` is first scaled by a power of two near `1 / max |w_k|` (exact, so
+/// results do not change for ordinary sizes) so that `|w|^4` can neither
+/// underflow nor overflow on very small or very large curves.
 #[inline]
 pub fn curvature_at(w: &[C; 3], t: f64) -> f64 {
-    let (n, d) = numerator_and_speed(w, t);
+    let k = pow2_normaliser(w);
+    let wn = [w[0] * k, w[1] * k, w[2] * k];
+    let (n, d) = numerator_and_speed(&wn, t);
     if d > 0.0 {
-        2.0 * n / (d * d)
+        // Scaling w by k scales the curve by k^2 and its curvature by 1/k^2.
+        2.0 * n / (d * d) * (k * k)
     } else {
         f64::INFINITY
     }
+}
+
+/// A power of two close to `1 / max |w_k|` (1 for a zero generator).
+#[inline]
+fn pow2_normaliser(w: &[C; 3]) -> f64 {
+    let m = w.iter().fold(0.0f64, |a, z| a.max(z.re.abs()).max(z.im.abs()));
+    if !(m.is_normal()) {
+        return 1.0;
+    }
+    // Binary exponent of m, read from its bits; 2^-e built the same way.
+    let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let e = e.clamp(-1000, 1000);
+    f64::from_bits(((1023 - e) as u64) << 52)
 }
 
 /// `(Im(conj(w) w'), |w|^2)` at `t`, both from the Bernstein form of `w`.
