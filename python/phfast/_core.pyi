@@ -12,7 +12,7 @@ import numpy.typing as npt
 
 _Real = SupportsFloat
 _Point = Sequence[float] | npt.NDArray[np.floating] | complex
-_Select = Literal["rotation", "energy"]
+_Select = Literal["rotation", "energy"] | int  # int: fixed branch 0..3 of hermite_all
 _F64 = npt.NDArray[np.float64]
 
 PARALLEL_THRESHOLD: int

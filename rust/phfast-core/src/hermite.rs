@@ -59,6 +59,9 @@ pub enum Select {
     Rotation,
     /// Least bending energy.
     Energy,
+    /// A fixed interpolant of `hermite_all`'s order (0..=3): for searches
+    /// that must hold the branch while tuning tangent magnitudes.
+    Branch(u8),
 }
 
 /// The four interpolants, in the order (w2 sign, w1 sign) = (+,+), (+,-), (-,+), (-,-).
@@ -128,7 +131,7 @@ impl Candidate<'_> {
     fn secondary(&mut self, sel: Select) -> f64 {
         let (c, rot) = (self.curve, self.abs_rotation);
         *self.secondary.get_or_insert_with(|| match sel {
-            Select::Rotation => c.bending_energy(),
+            Select::Rotation | Select::Branch(_) => c.bending_energy(),
             Select::Energy => rot,
         })
     }
@@ -141,10 +144,13 @@ impl Candidate<'_> {
 /// 4. on a further tie (mirror images), the one turning more to the left
 ///    (larger signed total turning); then the lowest index.
 pub fn select_index(cands: &[PlanarPH; 4], sel: Select) -> usize {
+    if let Select::Branch(b) = sel {
+        return (b as usize).min(3);
+    }
     let mut cs: [Candidate; 4] = std::array::from_fn(|i| {
         let (signed_turn, abs_rotation) = cands[i].turning();
         let primary = match sel {
-            Select::Rotation => abs_rotation,
+            Select::Rotation | Select::Branch(_) => abs_rotation,
             Select::Energy => cands[i].bending_energy(),
         };
         Candidate { curve: &cands[i], primary, signed_turn, abs_rotation, regular: None, secondary: None }

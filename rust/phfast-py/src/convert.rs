@@ -144,9 +144,16 @@ pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<
 
 /// Parses the interpolant selector.
 pub fn select(obj: &Bound<'_, PyAny>) -> PyResult<phfast_core::Select> {
+    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
+        let b: i64 = obj.extract()?;
+        if !(0..=3).contains(&b) {
+            return Err(invalid_input(format!("select as a branch index must be 0..3, got {b}")));
+        }
+        return Ok(phfast_core::Select::Branch(b as u8));
+    }
     let s: String = obj
         .extract()
-        .map_err(|_| type_error(format!("select must be 'rotation' or 'energy', got {}", describe(obj))))?;
+        .map_err(|_| type_error(format!("select must be 'rotation', 'energy' or a branch index 0..3, got {}", describe(obj))))?;
     match s.as_str() {
         "rotation" => Ok(phfast_core::Select::Rotation),
         "energy" => Ok(phfast_core::Select::Energy),
