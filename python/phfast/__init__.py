@@ -38,6 +38,8 @@ from ._core import (
     timed_separation,
 )
 from .geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle, moving_clearance
+from .cases import CaseInfo, classify, intermediate_heading, quadrant
+from .planning import PlanResult, check_path, plan, plan_curvature, plan_waypoint
 
 __all__ = [
     "PARALLEL_THRESHOLD",
@@ -57,7 +59,16 @@ __all__ = [
     "Rectangle",
     "Separation",
     "TimedSeparation",
+    "CaseInfo",
+    "PlanResult",
     "as_obstacle",
+    "check_path",
+    "classify",
+    "intermediate_heading",
+    "plan",
+    "plan_curvature",
+    "plan_waypoint",
+    "quadrant",
     "clearance_matrix",
     "hermite_batch",
     "min_clearance",

@@ -1,0 +1,135 @@
+"""The paper's case table (section 3) and intermediate headings (section 4.2).
+
+Headings are normalised to [0, 2pi) and binned into half-open quadrants
+Q1 = [0, pi/2), Q2 = [pi/2, pi), Q3 = [pi, 3pi/2), Q4 = [3pi/2, 2pi) (the
+paper's closed intervals overlap at the boundaries; phfast's bins do not).
+
+=====  ====================================  =======
+case   start / final quadrant (either order)  verdict
+=====  ====================================  =======
+a      Q1, Q2                                safe
+b      Q1, Q3                                safe
+c      Q1, Q4                                unsafe
+d      Q2, Q3                                unsafe
+e      Q2, Q4                                safe
+f      Q3, Q4                                safe
+g-j    both in Q1, Q2, Q3, Q4                unsafe
+=====  ====================================  =======
+
+"Inverted" means the start quadrant is the larger one. An equivalent form of
+the paper's rule: safe iff ``cos(theta_s) * cos(theta_f) < 0``.
+
+``mode="paper"`` classifies in the world frame, as the paper does (its
+scenario flies roughly along +y). ``mode="chord"`` first rotates the frame so
+that the chord from start to goal points along +y, which makes the verdict
+independent of the world frame (safe iff ``sin(theta_s - phi) *
+sin(theta_f - phi) < 0``, ``phi`` the chord direction).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+from ._core import Pose
+
+__all__ = [
+    "CASES",
+    "SAFE_CASES",
+    "CaseInfo",
+    "classify",
+    "frame_rotation",
+    "intermediate_heading",
+    "quadrant",
+]
+
+Mode = Literal["paper", "chord"]
+
+TAU = 2.0 * math.pi
+SAFE_CASES = frozenset("abef")
+CASES = "abcdefghij"
+_PAIR_TO_CASE = {
+    (1, 2): "a",
+    (1, 3): "b",
+    (1, 4): "c",
+    (2, 3): "d",
+    (2, 4): "e",
+    (3, 4): "f",
+    (1, 1): "g",
+    (2, 2): "h",
+    (3, 3): "i",
+    (4, 4): "j",
+}
+# Section 4.2: the intermediate heading is theta_s + sign * pi/2.
+_TURN = {
+    ("g", False): +1,
+    ("i", False): +1,
+    ("h", False): -1,
+    ("j", False): -1,
+    ("c", False): +1,
+    ("c", True): -1,
+    ("d", False): -1,
+    ("d", True): +1,
+}
+
+
+def _normalise(a: float) -> float:
+    r = math.fmod(a, TAU)
+    if r < 0:
+        r += TAU
+    return 0.0 if r >= TAU else r
+
+
+def quadrant(heading: float) -> int:
+    """Quadrant 1-4 of a heading (radians), half-open bins starting at 0."""
+    h = _normalise(float(heading))
+    return min(int(h // (math.pi / 2)) + 1, 4)
+
+
+@dataclass(frozen=True)
+class CaseInfo:
+    """The case of a pose pair: letter a-j, whether inverted, the verdict,
+    the two quadrants and the frame they were read in."""
+
+    letter: str
+    inverted: bool
+    safe: bool
+    start_quadrant: int
+    goal_quadrant: int
+    mode: str
+
+    def __str__(self) -> str:
+        inv = " inverted" if self.inverted else ""
+        verdict = "safe" if self.safe else "unsafe"
+        return f"case {self.letter}{inv} (Q{self.start_quadrant} -> Q{self.goal_quadrant}, {verdict}, {self.mode} frame)"
+
+
+def frame_rotation(start: Pose, goal: Pose, mode: Mode = "paper") -> float:
+    """The angle (radians) added to headings before they are binned: 0 in
+    the paper's frame; ``pi/2 - phi`` in the chord frame."""
+    if mode == "paper":
+        return 0.0
+    if mode == "chord":
+        phi = math.atan2(goal.y - start.y, goal.x - start.x)
+        return math.pi / 2 - phi
+    raise ValueError(f"mode must be 'paper' or 'chord', got {mode!r}")
+
+
+def classify(start: Pose, goal: Pose, mode: Mode = "paper") -> CaseInfo:
+    """The paper's case of the pose pair ``start`` -> ``goal``."""
+    rot = frame_rotation(start, goal, mode)
+    qs, qf = quadrant(start.heading + rot), quadrant(goal.heading + rot)
+    letter = _PAIR_TO_CASE[(min(qs, qf), max(qs, qf))]
+    return CaseInfo(letter, qs > qf, letter in SAFE_CASES, qs, qf, mode)
+
+
+def intermediate_heading(start: Pose, goal: Pose, mode: Mode = "paper") -> float | None:
+    """Heading (radians, world frame, in [0, 2pi)) of the intermediate pose
+    by section 4.2, or None for a safe case. The rule adds +-pi/2 to the
+    start heading, which is the same in every frame."""
+    info = classify(start, goal, mode)
+    if info.safe:
+        return None
+    inverted = info.inverted if info.letter in "cd" else False
+    return _normalise(start.heading + _TURN[(info.letter, inverted)] * math.pi / 2)
