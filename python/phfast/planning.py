@@ -51,12 +51,13 @@ from .geometry import Obstacle, as_obstacle
 __all__ = ["PlanResult", "plan", "plan_curvature", "plan_waypoint", "check_path", "DEFAULT_RULE"]
 
 Method = Literal["auto", "curvature", "waypoint", "direct"]
-Rule = Literal["paper", "tangent", "search"]
+Rule = Literal["paper", "tangent", "search", "auto"]
 Objective = Literal["energy", "length"]
 
-#: The waypoint rule used when none is given (chosen by the sweep measurement
-#: in the README: it is feasible as often as "search" and 10-50x cheaper).
-DEFAULT_RULE: Rule = "tangent"
+#: The waypoint rule used when none is given: "auto" = the tangent rule with
+#: its iterative process first (about a millisecond), the search only when that
+#: finds nothing (chosen by the sweep measurement reported in the README).
+DEFAULT_RULE: Rule = "auto"
 
 # Tolerances of the feasibility checks (relative).
 _CLEAR_TOL = 1e-9
@@ -175,9 +176,15 @@ class _Scores:
     energy: np.ndarray | None = None
 
 
-def _score_segments(batch: _core.QuinticBatch, obstacles: Sequence[Obstacle]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _score_segments(
+    batch: _core.QuinticBatch, obstacles: Sequence[Obstacle], d_safe: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Clearance (exact up to d_safe; beyond it a lower bound), max
+    curvature and length of every curve of the batch."""
     n = len(batch)
-    clear = _core.min_clearance(batch, list(obstacles))[0] if obstacles else np.full(n, np.inf)
+    # 2 d_safe: the violation measure only looks below d_safe.
+    cutoff = 2.0 * d_safe if d_safe > 0 else 0.0
+    clear = _core.min_clearance(batch, list(obstacles), cutoff)[0] if obstacles else np.full(n, np.inf)
     return clear, batch.max_curvature, batch.length
 
 
@@ -235,7 +242,7 @@ def plan_curvature(
     scale = max(1.0, chord)
     for branch in range(4):
         batch = _core.poses_batch(starts, goals, k0, k1, select=branch)
-        clear, kappa, _ = _score_segments(batch, obstacles)
+        clear, kappa, _ = _score_segments(batch, obstacles, d_safe)
         clear_ok = _feasible_mask(clear, kappa, None, d_safe, scale)
         if not clear_ok.any():
             continue
@@ -289,7 +296,7 @@ def _pattern_search_k(
             cand[:, 1],
             select=branch,
         )
-        clear, kappa, _ = _score_segments(batch, obstacles)
+        clear, kappa, _ = _score_segments(batch, obstacles, d_safe)
         ok = _feasible_mask(clear, kappa, kappa_max, d_safe, scale)
         e = np.where(ok, batch.bending_energy, np.inf)
         j = int(np.argmin(e))
@@ -384,6 +391,47 @@ def _chains_batch(
     return first, second
 
 
+def _chain_scores(
+    a: Pose,
+    b: Pose,
+    wps: np.ndarray,
+    kscale: np.ndarray,
+    obstacles: Sequence[Obstacle],
+    kappa_max: float | None,
+    d_safe: float,
+    objective: Objective,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per candidate chain: feasible, objective value (inf if infeasible or
+    degenerate) and violation measure."""
+    m = len(wps)
+    feasible = np.zeros(m, bool)
+    value = np.full(m, np.inf)
+    violation = np.full(m, np.inf)
+    ok_w = (np.hypot(wps[:, 0] - a.x, wps[:, 1] - a.y) > 1e-9) & (np.hypot(b.x - wps[:, 0], b.y - wps[:, 1]) > 1e-9)
+    if not ok_w.any():
+        return feasible, value, violation
+    idx = np.flatnonzero(ok_w)
+    first, second = _chains_batch(a, b, wps[idx], kscale[idx])
+    c1, k1, l1 = _score_segments(first, obstacles, d_safe)
+    c2, k2, l2 = _score_segments(second, obstacles, d_safe)
+    clear, kappa = np.minimum(c1, c2), np.maximum(k1, k2)
+    scale = max(1.0, a.distance_to(b))
+    ok = _feasible_mask(clear, kappa, kappa_max, d_safe, scale)
+    viol = np.maximum(d_safe - clear, 0.0) / max(d_safe, 1e-9 * scale)
+    if kappa_max is not None:
+        viol = viol + np.maximum(kappa / kappa_max - 1.0, 0.0)
+    violation[idx] = viol
+    feasible[idx] = ok
+    good = np.flatnonzero(ok)
+    if good.size:
+        if objective == "energy":
+            val = first.take(good).bending_energy + second.take(good).bending_energy
+        else:
+            val = l1[good] + l2[good]
+        value[idx[good]] = val
+    return feasible, value, violation
+
+
 def _best_chain(
     a: Pose,
     b: Pose,
@@ -396,30 +444,10 @@ def _best_chain(
 ) -> tuple[int | None, np.ndarray]:
     """Index of the best feasible candidate (or None) and the per-candidate
     violation measure used to pick the least bad one."""
-    # Degenerate waypoints (on an end point) are dropped.
-    ok_w = (np.hypot(wps[:, 0] - a.x, wps[:, 1] - a.y) > 1e-9) & (np.hypot(b.x - wps[:, 0], b.y - wps[:, 1]) > 1e-9)
-    if not ok_w.any():
-        return None, np.full(len(wps), np.inf)
-    idx = np.flatnonzero(ok_w)
-    first, second = _chains_batch(a, b, wps[idx], kscale[idx])
-    c1, k1, l1 = _score_segments(first, obstacles)
-    c2, k2, l2 = _score_segments(second, obstacles)
-    clear, kappa = np.minimum(c1, c2), np.maximum(k1, k2)
-    scale = max(1.0, a.distance_to(b))
-    ok = _feasible_mask(clear, kappa, kappa_max, d_safe, scale)
-    violation = np.full(len(wps), np.inf)
-    viol = np.maximum(d_safe - clear, 0.0) / max(d_safe, 1e-9 * scale)
-    if kappa_max is not None:
-        viol = viol + np.maximum(kappa / kappa_max - 1.0, 0.0)
-    violation[idx] = viol
-    if not ok.any():
+    feasible, value, violation = _chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective)
+    if not feasible.any():
         return None, violation
-    good = np.flatnonzero(ok)
-    if objective == "energy":
-        val = first.take(good).bending_energy + second.take(good).bending_energy
-    else:
-        val = l1[good] + l2[good]
-    return int(idx[good[int(np.argmin(val))]]), violation
+    return int(np.argmin(value)), violation
 
 
 def _insert_waypoint(
@@ -450,26 +478,57 @@ def _insert_waypoint(
     k_sets = [(1.0, 1.0, 1.0, 1.0), (0.7, 0.7, 0.7, 0.7), (1.4, 1.4, 1.4, 1.4), (1.0, 0.6, 0.6, 1.0), (1.0, 1.6, 1.6, 1.0), (0.5, 1.0, 1.0, 0.5), (2.0, 1.0, 1.0, 2.0)]
     margins = [1.0, 1.25, 1.5, 2.0, 3.0, 4.0]
     shifts = [0.0] + [s * math.radians(d) for d in (10, 20, 30, 45, 60, 90) for s in (1, -1)]
-    iteration = 0
-    schedule = []
-    for shift in shifts:
-        for margin in margins:
-            schedule.append((margin, shift))
-    for margin, shift in schedule:
-        if iteration >= max_iterations:
+    schedule = [(margin, shift) for shift in shifts for margin in margins][:max_iterations]
+    # Rounds are evaluated in growing batches (1, 8, 24, the rest): the first
+    # round, in schedule order, with a feasible chain wins, and its number is
+    # the iteration count. Cheap when the first round already works.
+    lo = 0
+    for size in (1, 8, 24, len(schedule)):
+        hi = min(lo + size, len(schedule))
+        if hi <= lo:
             break
-        iteration += 1
-        cands = _waypoint_candidates(a, b, obstacle, d_safe, rule, mode, margin, shift)
-        if not cands:
+        rows, ks_rows, round_of = [], [], []
+        for r in range(lo, hi):
+            margin, shift = schedule[r]
+            for c in _waypoint_candidates(a, b, obstacle, d_safe, rule, mode, margin, shift):
+                for k in k_sets:
+                    rows.append(c)
+                    ks_rows.append(k)
+                    round_of.append(r)
+        lo = hi
+        if not rows:
             continue
-        wps = np.repeat(np.array(cands, dtype=float), len(k_sets), axis=0)
-        ks = np.tile(np.array(k_sets, dtype=float), (len(cands), 1))
-        j, viol = _best_chain(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
-        jj = j if j is not None else int(np.argmin(viol))
-        history.append((float(wps[jj, 0]), float(wps[jj, 1]), float(wps[jj, 2]), ks[jj]))
-        if j is not None:
-            return (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]), iteration, history
-    return None, iteration, history
+        wps, ks, rounds = np.array(rows, float), np.array(ks_rows, float), np.array(round_of)
+        feasible, value, violation = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
+        for r in range(rounds.min(), rounds.max() + 1):
+            in_round = np.flatnonzero(rounds == r)
+            if in_round.size == 0:
+                continue
+            ok = in_round[feasible[in_round]]
+            if ok.size:
+                j = int(ok[int(np.argmin(value[ok]))])
+                history.append((float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]))
+                return (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]), r + 1, history
+            if r < 8 or r == len(schedule) - 1:  # keep the figure readable
+                jj = int(in_round[int(np.argmin(violation[in_round]))])
+                history.append((float(wps[jj, 0]), float(wps[jj, 1]), float(wps[jj, 2]), ks[jj]))
+    return None, len(schedule), history
+    wps, ks, round_of = np.array(rows, float), np.array(ks_rows, float), np.array(round_of)
+    feasible, value, violation = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
+    for r in range(len(schedule)):
+        in_round = np.flatnonzero(round_of == r)
+        if in_round.size == 0:
+            continue
+        viol = violation[in_round]
+        jj = int(in_round[int(np.argmin(viol))])
+        ok = in_round[feasible[in_round]]
+        if ok.size:
+            j = int(ok[int(np.argmin(value[ok]))])
+            history.append((float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]))
+            return (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]), r + 1, history
+        if r < 8 or r == len(schedule) - 1:  # keep the figure readable
+            history.append((float(wps[jj, 0]), float(wps[jj, 1]), float(wps[jj, 2]), ks[jj]))
+    return None, len(schedule), history
 
 
 def _search_candidates(a: Pose, b: Pose, obstacle: Obstacle, d_safe: float) -> tuple[np.ndarray, np.ndarray]:
@@ -479,13 +538,18 @@ def _search_candidates(a: Pose, b: Pose, obstacle: Obstacle, d_safe: float) -> t
     (cx, cy), rd = obstacle.enclosing_circle()
     table = intermediate_heading(a, b, "paper")
     rows = []
-    for xi in np.radians(np.arange(0, 360, 10)):
+    for xi in np.radians(np.arange(0, 360, 15)):
         hs = [xi + math.pi / 2, xi - math.pi / 2] + ([table] if table is not None else [])
-        for f in (1.0, 1.3, 1.8):
-            r = rd + max(d_safe, 1e-9) * f + (f - 1.0) * 0.1 * rd
+        for f in (1.0, 1.5, 2.5, 4.0):
+            # Radial margin: d_safe, then growing with the obstacle's size.
+            r = rd + max(d_safe, 1e-9) * f + (f - 1.0) * 0.5 * rd
             for h in hs:
                 rows.append((cx + r * math.cos(xi), cy + r * math.sin(xi), h))
-    k_sets = np.array([(1, 1, 1, 1), (0.7, 0.7, 0.7, 0.7), (1.4, 1.4, 1.4, 1.4), (1.0, 0.6, 0.6, 1.0)], dtype=float)
+    k_sets = np.array(
+        [(1, 1, 1, 1), (0.7, 0.7, 0.7, 0.7), (1.4, 1.4, 1.4, 1.4), (1.0, 0.6, 0.6, 1.0),
+         (2.0, 1.0, 1.0, 2.0), (2.5, 1.5, 1.5, 2.5), (1.5, 2.0, 2.0, 1.5), (3.0, 3.0, 3.0, 3.0)],
+        dtype=float,
+    )
     wps = np.repeat(np.array(rows), len(k_sets), axis=0)
     ks = np.tile(k_sets, (len(rows), 1))
     return wps, ks
@@ -499,20 +563,7 @@ def _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, rounds
     steps = np.array([0.05 * scale, 0.05 * scale, math.radians(5), 0.2, 0.2, 0.2, 0.2])
 
     def value(xs: np.ndarray) -> np.ndarray:
-        wps = xs[:, :3]
-        ks = np.exp(xs[:, 3:])
-        ok_w = (np.hypot(wps[:, 0] - a.x, wps[:, 1] - a.y) > 1e-9) & (np.hypot(b.x - wps[:, 0], b.y - wps[:, 1]) > 1e-9)
-        out = np.full(len(xs), np.inf)
-        if not ok_w.any():
-            return out
-        idx = np.flatnonzero(ok_w)
-        first, second = _chains_batch(a, b, wps[idx], ks[idx])
-        c1, k1, l1 = _score_segments(first, obstacles)
-        c2, k2, l2 = _score_segments(second, obstacles)
-        ok = _feasible_mask(np.minimum(c1, c2), np.maximum(k1, k2), kappa_max, d_safe, scale)
-        val = (first.bending_energy + second.bending_energy) if objective == "energy" else (l1 + l2)
-        out[idx] = np.where(ok, val, np.inf)
-        return out
+        return _chain_scores(a, b, xs[:, :3], np.exp(xs[:, 3:]), obstacles, kappa_max, d_safe, objective)[1]
 
     cur = value(x[None, :])[0]
     for _ in range(rounds):
@@ -548,8 +599,18 @@ def plan_waypoint(
     """The paper's method (see the module docstring): one intermediate pose
     per blocking obstacle, two PH quintics around each."""
     rule = rule or DEFAULT_RULE
-    if rule not in ("paper", "tangent", "search"):
-        raise InvalidInputError(f"rule must be 'paper', 'tangent' or 'search', got {rule!r}")
+    if rule not in ("paper", "tangent", "search", "auto"):
+        raise InvalidInputError(f"rule must be 'paper', 'tangent', 'search' or 'auto', got {rule!r}")
+    if rule == "auto":
+        first = plan_waypoint(start, goal, obstacles, kappa_max, d_safe, rule="tangent", mode=mode,
+                              objective=objective, max_iterations=max_iterations, max_waypoints=max_waypoints)
+        if first.feasible:
+            return first
+        second = plan_waypoint(start, goal, obstacles, kappa_max, d_safe, rule="search", mode=mode,
+                               objective=objective, max_iterations=max_iterations, max_waypoints=max_waypoints)
+        if second.feasible:
+            return PlanResult(**{**second.__dict__, "iterations": first.iterations + second.iterations})
+        return first
     obstacles = [as_obstacle(o) for o in obstacles]
     case = classify(start, goal, mode)
     poses: list[Pose] = [start, goal]

@@ -180,12 +180,23 @@ pub fn clearance_matrix(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f6
 /// Per curve, the nearest obstacle and its clearance (`None` without
 /// obstacles). Obstacles are visited in order of their bounding-box
 /// distance and the search stops once that bound exceeds the best found.
-pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape]) -> Vec<Option<(usize, Clearance)>> {
+///
+/// With `cutoff`, a curve whose bounding box is farther than `cutoff` from
+/// every obstacle's is not computed exactly: its distance is reported as
+/// that box distance, a lower bound (> cutoff). Feasibility tests against a
+/// safety distance only need `cutoff = d_safe`.
+pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Option<(usize, Clearance)>> {
     let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
     map_indexed(curves.len(), |i| {
         let cb = Aabb::of_points(&curves[i].control_points());
         let mut order: Vec<(f64, usize)> = boxes.iter().enumerate().map(|(j, b)| (cb.distance(b), j)).collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
+            if lb > c {
+                let p = curves[i].point(0.0);
+                return Some((j, Clearance { distance: lb, t: 0.0, point: p, intersects: false }));
+            }
+        }
         let mut best: Option<(usize, Clearance)> = None;
         for (lb, j) in order {
             if let Some((_, b)) = &best {
@@ -239,7 +250,7 @@ mod tests {
             Shape::circle(C::new(15.0, -5.0), 1.0).unwrap(),
         ];
         let m = clearance_matrix(&curves, &shapes, None);
-        let best = min_clearance(&curves, &shapes);
+        let best = min_clearance(&curves, &shapes, None);
         for (i, c) in curves.iter().enumerate() {
             let mut lo = (usize::MAX, f64::INFINITY);
             for (j, s) in shapes.iter().enumerate() {

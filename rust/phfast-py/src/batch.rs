@@ -157,6 +157,25 @@ impl PyBatch {
         }
     }
 
+    /// A new batch of the curves at ``indices`` (an integer array; negative
+    /// indices count from the end).
+    fn take(&self, indices: &Bound<'_, PyAny>) -> PyResult<PyBatch> {
+        let a = convert::array(indices, "indices")?;
+        let n = self.curves.len() as i64;
+        let mut out = Vec::with_capacity(a.as_array().len());
+        for &x in a.as_array().iter() {
+            if x.fract() != 0.0 {
+                return Err(invalid_input(format!("indices must be integers, got {x}")));
+            }
+            let i = if x < 0.0 { x as i64 + n } else { x as i64 };
+            if i < 0 || i >= n {
+                return Err(pyo3::exceptions::PyIndexError::new_err(format!("index {x} out of range for a batch of {n}")));
+            }
+            out.push(self.curves[i as usize]);
+        }
+        Ok(PyBatch::new(out))
+    }
+
     /// The curves as a list of ``PHQuintic``.
     fn to_list(&self) -> Vec<PyQuintic> {
         self.curves.iter().map(|c| PyQuintic::wrap(*c)).collect()

@@ -75,16 +75,26 @@ pub fn clearance_matrix<'py>(
 
 /// Per curve, the smallest clearance (m) over ``obstacles`` and the index of
 /// the nearest one: ``(distances (N,), indices (N,))``; without obstacles
-/// the distance is ``inf`` and the index -1.
+/// the distance is ``inf`` and the index -1. With ``cutoff`` (m), curves
+/// whose bounding box is farther than it from every obstacle are not
+/// computed exactly: their entry is a lower bound above ``cutoff`` (enough
+/// to decide ``clearance >= cutoff``, much faster).
 #[pyfunction]
+#[pyo3(signature = (curves, obstacles, cutoff = None))]
 pub fn min_clearance<'py>(
     py: Python<'py>,
     curves: &Bound<'py, PyAny>,
     obstacles: &Bound<'py, PyAny>,
+    cutoff: Option<f64>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>)> {
     let cs = self::curves(curves, "curves")?;
     let ss = shapes::extract_list(obstacles, "obstacles")?;
-    let r = py.detach(|| guarded(|| batch::min_clearance(&cs, &ss)))?;
+    if let Some(c) = cutoff {
+        if !(c >= 0.0) {
+            return Err(invalid_input(format!("cutoff must be >= 0, got {c}")));
+        }
+    }
+    let r = py.detach(|| guarded(|| batch::min_clearance(&cs, &ss, cutoff)))?;
     let d = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(_, c)| c.distance).unwrap_or(f64::INFINITY)));
     let i = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(j, _)| j as i64).unwrap_or(-1)));
     Ok((d, i))
