@@ -40,6 +40,7 @@ from ._core import (
 from .geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle, moving_clearance
 from .cases import CaseInfo, classify, intermediate_heading, quadrant
 from .planning import PlanResult, check_path, plan, plan_curvature, plan_waypoint
+from .swarm import SwarmPlan, SwarmScenario, Timeline, formation, plan_swarm, simulate
 
 __all__ = [
     "PARALLEL_THRESHOLD",
@@ -58,6 +59,12 @@ __all__ = [
     "RationalOffset",
     "Rectangle",
     "Separation",
+    "SwarmPlan",
+    "SwarmScenario",
+    "Timeline",
+    "formation",
+    "plan_swarm",
+    "simulate",
     "TimedSeparation",
     "CaseInfo",
     "PlanResult",

@@ -249,6 +249,13 @@ class MovingObstacle:
         cx, cy = self.shape.center
         return np.array([[t, x - cx, y - cy] for t, (x, y) in self.waypoints or ()], dtype=float)
 
+    def max_speed(self, horizon: float = 1.0) -> float:
+        """Largest speed (m/s) of the obstacle over ``[0, horizon]`` seconds."""
+        o = self.offsets(horizon)
+        if len(o) < 2:
+            return 0.0
+        return float((np.hypot(*np.diff(o[:, 1:], axis=0).T) / np.diff(o[:, 0])).max())
+
     def position_offset(self, time: float) -> tuple[float, float]:
         """Translation (m) of the shape at ``time`` (s)."""
         o = self.offsets(max(time, 1e-9))

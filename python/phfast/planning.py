@@ -744,8 +744,10 @@ def plan(
     ``method``: ``"direct"`` (the plain PH quintic), ``"curvature"`` (the
     baseline), ``"waypoint"`` (the paper's method; ``rule=``, ``mode=``,
     ``objective=`` are passed on) or ``"auto"``: the plain quintic if it is
-    feasible, else the feasible one of the two methods with the lower bending
-    energy (the waypoint method when neither is feasible)."""
+    feasible, else the feasible one of the two methods with the lower
+    ``bending_energy * length`` (the waypoint method when neither is
+    feasible). The product is dimensionless and scale-free; energy alone
+    rewards long detours, whose wide loops bend little."""
     s, g, kappa_max, d_safe = _check_args(start, goal, kappa_max, d_safe)
     try:
         obs = [as_obstacle(o) for o in obstacles]
@@ -768,5 +770,5 @@ def plan(
     wp = plan_waypoint(s, g, obs, kappa_max, d_safe, **options)
     feasible = [r for r in (base, wp) if r.feasible]
     if feasible:
-        return min(feasible, key=lambda r: r.bending_energy)
+        return min(feasible, key=lambda r: r.bending_energy * r.length)
     return wp

@@ -12,9 +12,12 @@
 //!   convex-hull routine with tolerances may shave the thin hulls of small
 //!   pieces and break the bound.)
 //! - In time, `f(tau) = |pa(tau) - pb(tau)|^2` has `|f''| <= 2 (V^2 + D A)`
-//!   with `V = va + vb`, `A = va^2 kappa_a + vb^2 kappa_b` (at constant
-//!   speed the acceleration is `v^2 kappa`) and `D` the distance bound, so on
-//!   an interval of length `h`, `f >= min(f(a), f(b)) - |f''| h^2 / 8`.
+//!   with `A = va^2 kappa_a + vb^2 kappa_b` (at constant speed the
+//!   acceleration is `v^2 kappa`), `D` the distance bound and `V` the
+//!   relative speed bound on the interval (the relative speed at an end plus
+//!   `A h`, at most `va + vb`), so on an interval of length `h`,
+//!   `f >= min(f(a), f(b)) - |f''| h^2 / 8`. The local `V` keeps flat cases
+//!   (parallel vehicles at equal speeds) from needing tiny intervals.
 //! - Against a moving obstacle the distance is Lipschitz with constant
 //!   `v + v_obstacle`, giving the Piyavskii bound `(g(a) + g(b) - L h) / 2`.
 
@@ -62,6 +65,13 @@ pub struct Flight<'a> {
 impl Flight<'_> {
     pub fn position(&self, tau: f64) -> C {
         self.path.point_at_length(self.s0 + self.speed * tau)
+    }
+    /// Position and velocity (m/s) at time `tau`.
+    pub fn state(&self, tau: f64) -> (C, C) {
+        let s = self.s0 + self.speed * tau;
+        let l = self.path.locate(s);
+        let c = &self.path.segments()[l.segment];
+        (c.point(l.t), c.tangent(l.t) * self.speed)
     }
     /// Time left until the end of the path (s).
     pub fn remaining_time(&self) -> f64 {
@@ -225,35 +235,41 @@ pub fn timed_separation(a: Flight, b: Flight, tol: f64, max_evals: usize) -> PhR
     let horizon = a.remaining_time().min(b.remaining_time());
     let v = a.speed + b.speed;
     let acc = a.speed * a.speed * a.path.max_curvature().0 + b.speed * b.speed * b.path.max_curvature().0;
-    let f = |tau: f64| (a.position(tau) - b.position(tau)).norm_sqr();
-    let mut best = (f(0.0), 0.0);
+    // f = |pa - pb|^2 and |d/dtau (pa - pb)| at a time.
+    let f = |tau: f64| {
+        let (pa, va) = a.state(tau);
+        let (pb, vb) = b.state(tau);
+        ((pa - pb).norm_sqr(), (va - vb).norm())
+    };
+    let (f0, g0) = f(0.0);
+    let mut best = (f0, 0.0);
     if horizon == 0.0 {
         return Ok(finish(&a, &b, best, true));
     }
-    let f1 = f(horizon);
-    if f1 < best.0 {
-        best = (f1, horizon);
-    }
-    // Intervals as (a, b, f(a), f(b)), pushed with their lower bound on f.
-    let bound = |ta: f64, tb: f64, fa: f64, fb: f64| {
+    // Lower bound of f on [ta, tb]: f'' = 2 (|D'|^2 + D.D'') with |D'| at most
+    // the relative speed at an end plus the relative acceleration bound times
+    // h (and never more than va + vb), |D''| <= acc, |D| <= dmax.
+    let bound = |ta: f64, tb: f64, fa: f64, fb: f64, ga: f64, gb: f64| {
         let h = tb - ta;
         let dmax = fa.max(fb).sqrt() + 0.5 * v * h;
-        let m2 = 2.0 * (v * v + dmax * acc);
+        let vloc = (ga.min(gb) + acc * h).min(v);
+        let m2 = 2.0 * (vloc * vloc + dmax * acc);
         fa.min(fb) - m2 * h * h / 8.0
     };
-    let mut store: Vec<(f64, f64, f64, f64)> = Vec::new();
+    type Iv = (f64, f64, f64, f64, f64, f64);
+    let mut store: Vec<Iv> = Vec::new();
     let mut heap = BinaryHeap::new();
     let n0 = 64;
-    let mut prev = (0.0, best.0);
+    let mut prev = (0.0, f0, g0);
     for k in 1..=n0 {
         let tau = horizon * k as f64 / n0 as f64;
-        let ft = if k == n0 { f1 } else { f(tau) };
+        let (ft, gt) = f(tau);
         if ft < best.0 {
             best = (ft, tau);
         }
-        heap.push(Entry(bound(prev.0, tau, prev.1, ft), store.len()));
-        store.push((prev.0, tau, prev.1, ft));
-        prev = (tau, ft);
+        heap.push(Entry(bound(prev.0, tau, prev.1, ft, prev.2, gt), store.len()));
+        store.push((prev.0, tau, prev.1, ft, prev.2, gt));
+        prev = (tau, ft, gt);
     }
     let mut evals = n0;
     let mut certified = true;
@@ -267,21 +283,21 @@ pub fn timed_separation(a: Flight, b: Flight, tol: f64, max_evals: usize) -> PhR
             certified = false;
             break;
         }
-        let (ta, tb, fa, fb) = store[idx];
+        let (ta, tb, fa, fb, ga, gb) = store[idx];
         let tm = 0.5 * (ta + tb);
         if !(tm > ta && tm < tb) {
             continue;
         }
-        let fm = f(tm);
+        let (fm, gm) = f(tm);
         evals += 1;
         if fm < best.0 {
             best = (fm, tm);
         }
-        for (x, y, fx, fy) in [(ta, tm, fa, fm), (tm, tb, fm, fb)] {
-            let lb = bound(x, y, fx, fy);
+        for iv in [(ta, tm, fa, fm, ga, gm), (tm, tb, fm, fb, gm, gb)] {
+            let lb = bound(iv.0, iv.1, iv.2, iv.3, iv.4, iv.5);
             if lb.max(0.0).sqrt() < best.0.sqrt() - tol {
                 heap.push(Entry(lb, store.len()));
-                store.push((x, y, fx, fy));
+                store.push(iv);
             }
         }
     }
