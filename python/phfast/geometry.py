@@ -276,6 +276,8 @@ def moving_clearance(
     rest of its flight; certified to ``tol`` (m, default 1e-6 of the scene)."""
     if not isinstance(obstacle, MovingObstacle):
         raise TypeError(f"obstacle must be a MovingObstacle, got {type(obstacle).__name__}")
+    if not isinstance(path, (_core.PHPath, _core.PHQuintic)):
+        raise TypeError(f"path must be a PHPath or a PHQuintic, got {type(path).__name__}")
     speed = _real(speed, "speed")
     if speed <= 0:
         raise InvalidInputError(f"speed must be > 0, got {speed}")

@@ -123,9 +123,10 @@ def check_path(
     ``kappa_max`` (1/m): ``(ok, reason, min_clearance)``."""
     clearance = _min_clearance(path, obstacles)
     scale = max(1.0, path.length)
+    # Touching (clearance 0) is a contact even when d_safe = 0.
+    if clearance <= 0.0:
+        return False, "the path touches or crosses an obstacle", clearance
     if clearance < d_safe - _CLEAR_TOL * scale:
-        if clearance == 0.0:
-            return False, "the path crosses an obstacle", clearance
         return False, f"clearance {clearance:.6g} m < d_safe {d_safe:.6g} m", clearance
     if kappa_max is not None and path.max_curvature > kappa_max * (1 + _KAPPA_TOL):
         return False, f"max curvature {path.max_curvature:.6g} 1/m > kappa_max {kappa_max:.6g} 1/m", clearance
@@ -189,7 +190,7 @@ def _score_segments(
 
 
 def _feasible_mask(clear: np.ndarray, kappa: np.ndarray, kappa_max: float | None, d_safe: float, scale: float) -> np.ndarray:
-    ok = clear >= d_safe - _CLEAR_TOL * scale
+    ok = (clear >= d_safe - _CLEAR_TOL * scale) & (clear > 0.0)
     if kappa_max is not None:
         ok &= kappa <= kappa_max * (1 + _KAPPA_TOL)
     return ok
@@ -601,6 +602,10 @@ def plan_waypoint(
     rule = rule or DEFAULT_RULE
     if rule not in ("paper", "tangent", "search", "auto"):
         raise InvalidInputError(f"rule must be 'paper', 'tangent', 'search' or 'auto', got {rule!r}")
+    if objective not in ("energy", "length"):
+        raise InvalidInputError(f"objective must be 'energy' or 'length', got {objective!r}")
+    if mode not in ("paper", "chord"):
+        raise InvalidInputError(f"mode must be 'paper' or 'chord', got {mode!r}")
     if rule == "auto":
         first = plan_waypoint(start, goal, obstacles, kappa_max, d_safe, rule="tangent", mode=mode,
                               objective=objective, max_iterations=max_iterations, max_waypoints=max_waypoints)
@@ -728,6 +733,26 @@ def _check_args(start: Any, goal: Any, kappa_max: Any, d_safe: Any) -> tuple[Pos
     return s, g, kappa_max, d_safe
 
 
+_OPTION_CHOICES = {
+    "rule": ("paper", "tangent", "search", "auto"),
+    "mode": ("paper", "chord"),
+    "objective": ("energy", "length"),
+}
+
+
+def _check_options(method: Any, options: dict[str, Any]) -> None:
+    """Validates ``method`` and the options up front, whatever method runs."""
+    if method not in ("auto", "direct", "curvature", "waypoint"):
+        raise InvalidInputError(f"method must be 'auto', 'direct', 'curvature' or 'waypoint', got {method!r}")
+    allowed = set(_OPTION_CHOICES) | {"max_iterations", "max_waypoints", "grid", "k_range", "refine"}
+    for key, value in options.items():
+        if key not in allowed:
+            raise TypeError(f"plan() got an unexpected option {key!r}")
+        choices = _OPTION_CHOICES.get(key)
+        if choices is not None and value is not None and value not in choices:
+            raise InvalidInputError(f"{key} must be one of {choices}, got {value!r}")
+
+
 def plan(
     start: Pose | Sequence[float],
     goal: Pose | Sequence[float],
@@ -749,6 +774,7 @@ def plan(
     feasible). The product is dimensionless and scale-free; energy alone
     rewards long detours, whose wide loops bend little."""
     s, g, kappa_max, d_safe = _check_args(start, goal, kappa_max, d_safe)
+    _check_options(method, options)
     try:
         obs = [as_obstacle(o) for o in obstacles]
     except TypeError as e:
@@ -759,15 +785,14 @@ def plan(
         return _result(path, obs, kappa_max, d_safe, "direct", classify(s, g, mode))
     if method == "curvature":
         return plan_curvature(s, g, obs, kappa_max, d_safe, **{k: v for k, v in options.items() if k in ("grid", "k_range", "refine", "mode")})
+    wp_options = {k: v for k, v in options.items() if k in ("rule", "mode", "objective", "max_iterations", "max_waypoints")}
     if method == "waypoint":
-        return plan_waypoint(s, g, obs, kappa_max, d_safe, **options)
-    if method != "auto":
-        raise InvalidInputError(f"method must be 'auto', 'direct', 'curvature' or 'waypoint', got {method!r}")
+        return plan_waypoint(s, g, obs, kappa_max, d_safe, **wp_options)
     direct = _result(PHPath([PHQuintic.from_poses(s, g)]), obs, kappa_max, d_safe, "direct", classify(s, g, mode))
     if direct.feasible:
         return direct
     base = plan_curvature(s, g, obs, kappa_max, d_safe, mode=mode)
-    wp = plan_waypoint(s, g, obs, kappa_max, d_safe, **options)
+    wp = plan_waypoint(s, g, obs, kappa_max, d_safe, **wp_options)
     feasible = [r for r in (base, wp) if r.feasible]
     if feasible:
         return min(feasible, key=lambda r: r.bending_energy * r.length)

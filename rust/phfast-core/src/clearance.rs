@@ -179,12 +179,22 @@ fn eval_r(cp: &CurvePolys, t: f64) -> C {
 }
 
 fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rounding: f64) -> Clearance {
+    // A contact: reported at the first entry into the (rounded) obstacle.
+    let contact = |t_base: f64| {
+        let t = if rounding > 0.0 {
+            let shape = Shape::Polygon { polygon: std::sync::Arc::new(poly.clone()), rounding };
+            first_contact(curve, &shape, 0.0).map(|(t, _)| t).unwrap_or(t_base)
+        } else {
+            t_base
+        };
+        Clearance { distance: 0.0, t, point: curve.point(t), intersects: true }
+    };
     let start = curve.point(0.0);
     if poly.contains(start) {
-        return Clearance { distance: 0.0, t: 0.0, point: start, intersects: true };
+        return contact(0.0);
     }
     if let Some(t) = first_crossing(cp, poly) {
-        return Clearance { distance: 0.0, t, point: curve.point(t), intersects: true };
+        return contact(t);
     }
     // The curve lies outside: minimise the distance to the boundary. A few
     // samples give an upper bound that lets most features be skipped.
@@ -238,9 +248,7 @@ fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rou
     }
     let (d, t) = best;
     if d <= rounding {
-        let shape = Shape::Polygon { polygon: std::sync::Arc::new(poly.clone()), rounding };
-        let entry = first_contact(curve, &shape, 0.0).map(|(t, _)| t).unwrap_or(t);
-        return Clearance { distance: 0.0, t: entry, point: curve.point(entry), intersects: true };
+        return contact(t);
     }
     Clearance { distance: d - rounding, t, point: curve.point(t), intersects: false }
 }

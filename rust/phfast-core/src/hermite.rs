@@ -16,6 +16,10 @@ use std::f64::consts::TAU;
 /// flight, small enough that squared magnitudes never overflow f64.
 pub const MAX_COORD: f64 = 1e100;
 
+/// Smallest supported chord (m): below it squared magnitudes of the
+/// solution leave f64's normal range and accuracy is silently lost.
+pub const MIN_CHORD: f64 = 1e-100;
+
 /// A planar pose: position (m) and heading (radians, normalised to [0, 2pi)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -76,6 +80,9 @@ pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
         }
     }
     let chord = p5 - p0;
+    if chord.norm_sqr() < MIN_CHORD * MIN_CHORD && chord.norm_sqr() > 0.0 {
+        return invalid(format!("the chord |p5 - p0| = {:e} m is below the supported {MIN_CHORD:e} m", chord.norm()));
+    }
     let scale2 = p0.norm_sqr().max(p5.norm_sqr());
     if chord.norm_sqr() <= 1e-24 * scale2 || chord.norm_sqr() == 0.0 {
         return invalid(format!(

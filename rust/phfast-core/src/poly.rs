@@ -272,10 +272,12 @@ fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale
     match variations(bb) {
         0 => {}
         1 => {
-            let (fa, fb) = (bb[0], bb[n]);
-            if fa != 0.0 && fb != 0.0 {
-                found.push(refine(qs, u0, u1, fa));
-            }
+            // Exactly one root in the open interval. An end value may be an
+            // exact zero (that root is reported by whoever owns that end);
+            // the sign just inside the end is that of the nearest non-zero
+            // coefficient.
+            let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
+            found.push(refine(qs, u0, u1, first < 0.0));
         }
         _ if u1 - u0 <= 1e-12 || depth >= 60 => {
             let m = 0.5 * (u0 + u1);
@@ -305,11 +307,11 @@ fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale
     }
 }
 
-/// The unique root of `p` in (a, b), where `p(a)` and `p(b)` have opposite
-/// signs: Newton steps from the secant point, kept inside a shrinking
+/// The unique root of `p` in (a, b), where `p` rises through it (`rising`)
+/// or falls: Newton steps from the secant point, kept inside a shrinking
 /// bracket (bisection whenever Newton would leave it).
-fn refine(p: &[f64], mut a: f64, mut b: f64, fa: f64) -> f64 {
-    let rising = fa < 0.0;
+fn refine(p: &[f64], mut a: f64, mut b: f64, rising: bool) -> f64 {
+    let fa = eval(p, a);
     let fb = eval(p, b);
     let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
     if !(x > a && x < b) {

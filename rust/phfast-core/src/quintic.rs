@@ -213,9 +213,24 @@ impl PlanarPH {
         param_at_length_from(&d, self.length(), s)
     }
 
-    /// Exact maximum of |kappa| and a parameter where it is attained.
+    /// Exact maximum of |kappa| and a parameter where it is attained. For a
+    /// singular curve that is not straight the curvature is unbounded near
+    /// its stationary point: `+inf` (at the parameter of least speed).
     pub fn max_curvature(&self) -> (f64, f64) {
-        max_abs_curvature(&self.w, &self.derived())
+        let der = self.derived();
+        if !self.is_regular() && !self.is_straight() {
+            return (f64::INFINITY, least_speed_param(&der));
+        }
+        max_abs_curvature(&self.w, &der)
+    }
+
+    /// True when the tangent direction never changes (all `w_k` on one line
+    /// through the origin): zero curvature wherever the speed is non-zero.
+    pub fn is_straight(&self) -> bool {
+        let [w0, w1, w2] = self.w;
+        let base = if w0.norm_sqr() > 0.0 { w0 } else if w1.norm_sqr() > 0.0 { w1 } else { w2 };
+        let scale = base.norm_sqr();
+        [w0, w1, w2].iter().all(|z| (base.conj() * z).im.abs() <= 1e-14 * scale.sqrt() * z.norm())
     }
 
     /// Signed total turning `integral kappa ds` (radians) and the absolute
@@ -272,11 +287,7 @@ impl PlanarPH {
     /// Singular curves have infinite energy unless they are straight
     /// (`Im(conj w w') == 0` identically), which have zero.
     pub fn bending_energy_with_error(&self) -> (f64, f64) {
-        let der = self.derived();
-        let n = der.n;
-        let nscale = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let dscale = der.d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if nscale <= 1e-15 * dscale * 1.0 {
+        if self.is_straight() {
             return (0.0, 0.0);
         }
         if !self.is_regular() {
@@ -336,10 +347,17 @@ pub fn curvature_at(w: &[C; 3], t: f64) -> f64 {
     let k = pow2_normaliser(w);
     let wn = [w[0] * k, w[1] * k, w[2] * k];
     let (n, d) = numerator_and_speed(&wn, t);
-    if d > 0.0 {
+    let dd = d * d;
+    if dd > 0.0 {
         // Scaling w by k scales the curve by k^2 and its curvature by 1/k^2.
-        2.0 * n / (d * d) * (k * k)
+        let kappa = 2.0 * n / dd * (k * k);
+        if kappa.is_finite() {
+            kappa
+        } else {
+            kappa.signum() * f64::INFINITY
+        }
     } else {
+        // A stationary point (or one below f64's range): unbounded.
         f64::INFINITY
     }
 }
@@ -372,6 +390,19 @@ pub fn curvature_from(der: &Derived, t: f64) -> f64 {
     let w1 = der.a[0] + der.a[1] * 0.5;
     let w2 = der.a[0] + der.a[1] + der.a[2];
     curvature_at(&[w0, w1, w2], t)
+}
+
+fn least_speed_param(der: &Derived) -> f64 {
+    let d = der.d;
+    let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
+    let mut best = (poly::eval(&d, 0.0), 0.0);
+    for t in poly::roots_in(&dd, 0.0, 1.0).as_slice().iter().copied().chain([1.0]) {
+        let v = poly::eval(&d, t);
+        if v < best.0 {
+            best = (v, t);
+        }
+    }
+    best.1
 }
 
 fn arc_length_from(d: &[f64; 5], t: f64) -> f64 {

@@ -572,7 +572,7 @@ proptest! {
         }
         // Optimality among regular candidates.
         let measure = |a: &PlanarPH| match sel {
-            Select::Rotation => a.rotation_index(),
+            Select::Rotation | Select::Branch(_) => a.rotation_index(),
             Select::Energy => a.bending_energy(),
         };
         let mine = measure(&c);

@@ -8,7 +8,7 @@ use crate::errors::{invalid_input, type_error};
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use phfast_core::{Pose, C};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString};
+use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use crate::pose::PyPose;
 
@@ -106,6 +106,8 @@ pub fn array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArr
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         return Ok(a.readonly());
     }
+    // numpy would turn True into 1.0 inside a list: refuse bools anywhere.
+    reject_nested_bools(obj, name, 0)?;
     let py = obj.py();
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,)).map_err(|_| {
@@ -118,6 +120,18 @@ pub fn array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArr
     }
     let f = arr.call_method1("astype", ("float64",))?;
     Ok(f.cast_into::<PyArrayDyn<f64>>()?.readonly())
+}
+
+fn reject_nested_bools(obj: &Bound<'_, PyAny>, name: &str, depth: usize) -> PyResult<()> {
+    if obj.is_instance_of::<PyBool>() || obj.get_type().name().map(|n| n == "bool" || n == "bool_").unwrap_or(false) {
+        return Err(type_error(format!("{name} must contain real numbers, got a bool")));
+    }
+    if depth < 4 && (obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
+        for item in obj.try_iter()? {
+            reject_nested_bools(&item?, name, depth + 1)?;
+        }
+    }
+    Ok(())
 }
 
 /// A `(N, k)` float64 array of finite values, as contiguous rows.
@@ -142,10 +156,31 @@ pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<
     Ok(out)
 }
 
+/// A string argument from a fixed set, with an error naming it.
+pub fn choice(obj: &Bound<'_, PyAny>, name: &str, allowed: &[&str]) -> PyResult<String> {
+    let s: String = obj.extract().map_err(|_| type_error(format!("{name} must be one of {allowed:?}, got {}", describe(obj))))?;
+    if allowed.contains(&s.as_str()) {
+        Ok(s)
+    } else {
+        Err(invalid_input(format!("{name} must be one of {allowed:?}, got {s:?}")))
+    }
+}
+
+/// An optional real argument that must be finite and > 0.
+pub fn opt_positive(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<f64>> {
+    match opt_real(obj, name)? {
+        Some(v) if v <= 0.0 => Err(invalid_input(format!("{name} must be > 0, got {v}"))),
+        v => Ok(v),
+    }
+}
+
 /// Parses the interpolant selector.
 pub fn select(obj: &Bound<'_, PyAny>) -> PyResult<phfast_core::Select> {
-    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
-        let b: i64 = obj.extract()?;
+    let is_numpy_int = !obj.is_instance_of::<PyBool>()
+        && !obj.is_instance_of::<PyString>()
+        && obj.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()).map(|k| k == "i" || k == "u").unwrap_or(false);
+    if (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) || is_numpy_int {
+        let b: i64 = obj.call_method0("__index__")?.extract()?;
         if !(0..=3).contains(&b) {
             return Err(invalid_input(format!("select as a branch index must be 0..3, got {b}")));
         }

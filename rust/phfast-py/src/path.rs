@@ -234,8 +234,9 @@ impl PyPath {
 
     /// First point where the path comes within ``margin`` (m) of the
     /// obstacle: ``(segment, t, s, (x, y))``, or None.
-    #[pyo3(signature = (obstacle, margin = 0.0))]
-    fn first_contact(&self, obstacle: &Bound<'_, PyAny>, margin: f64) -> PyResult<Option<(usize, f64, f64, (f64, f64))>> {
+    #[pyo3(signature = (obstacle, margin = None))]
+    fn first_contact(&self, obstacle: &Bound<'_, PyAny>, margin: Option<&Bound<'_, PyAny>>) -> PyResult<Option<(usize, f64, f64, (f64, f64))>> {
+        let margin = convert::opt_real(margin, "margin")?.unwrap_or(0.0);
         if !(margin.is_finite() && margin >= 0.0) {
             return Err(invalid_input(format!("margin must be finite and >= 0, got {margin}")));
         }

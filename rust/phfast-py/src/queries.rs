@@ -59,8 +59,9 @@ pub fn clearance_matrix<'py>(
     py: Python<'py>,
     curves: &Bound<'py, PyAny>,
     obstacles: &Bound<'py, PyAny>,
-    cutoff: Option<f64>,
+    cutoff: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let cutoff = convert::opt_real(cutoff, "cutoff")?;
     let cs = self::curves(curves, "curves")?;
     let ss = shapes::extract_list(obstacles, "obstacles")?;
     if let Some(c) = cutoff {
@@ -85,8 +86,9 @@ pub fn min_clearance<'py>(
     py: Python<'py>,
     curves: &Bound<'py, PyAny>,
     obstacles: &Bound<'py, PyAny>,
-    cutoff: Option<f64>,
+    cutoff: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>)> {
+    let cutoff = convert::opt_real(cutoff, "cutoff")?;
     let cs = self::curves(curves, "curves")?;
     let ss = shapes::extract_list(obstacles, "obstacles")?;
     if let Some(c) = cutoff {
@@ -104,7 +106,8 @@ pub fn min_clearance<'py>(
 /// ``tol`` (m; default 1e-9 of the scene size).
 #[pyfunction]
 #[pyo3(signature = (a, b, tol = None))]
-pub fn path_distance(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<PySeparation> {
+pub fn path_distance(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, tol: Option<&Bound<'_, PyAny>>) -> PyResult<PySeparation> {
+    let tol = convert::opt_positive(tol, "tol")?;
     let (pa, pb) = (path::extract(a, "a")?, path::extract(b, "b")?);
     let tol = tolerance(tol, path_scale(&pa).max(path_scale(&pb)), "tol")?;
     py.detach(|| core(|| separation::path_distance(&pa, &pb, tol, MAX_NODES))).map(PySeparation::from)
@@ -114,18 +117,22 @@ pub fn path_distance(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>,
 /// constant speeds (m/s) from arc lengths ``s0_a``, ``s0_b`` (m) at the same
 /// start time, over their common flight time; certified to ``tol`` (m).
 #[pyfunction]
-#[pyo3(signature = (a, speed_a, b, speed_b, s0_a = 0.0, s0_b = 0.0, tol = None))]
+#[pyo3(signature = (a, speed_a, b, speed_b, s0_a = None, s0_b = None, tol = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn timed_separation(
     py: Python<'_>,
     a: &Bound<'_, PyAny>,
-    speed_a: f64,
+    speed_a: &Bound<'_, PyAny>,
     b: &Bound<'_, PyAny>,
-    speed_b: f64,
-    s0_a: f64,
-    s0_b: f64,
-    tol: Option<f64>,
+    speed_b: &Bound<'_, PyAny>,
+    s0_a: Option<&Bound<'_, PyAny>>,
+    s0_b: Option<&Bound<'_, PyAny>>,
+    tol: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyTimedSeparation> {
+    let (speed_a, speed_b) = (convert::real(speed_a, "speed_a")?, convert::real(speed_b, "speed_b")?);
+    let s0_a = convert::opt_real(s0_a, "s0_a")?.unwrap_or(0.0);
+    let s0_b = convert::opt_real(s0_b, "s0_b")?.unwrap_or(0.0);
+    let tol = convert::opt_positive(tol, "tol")?;
     let (pa, pb) = (path::extract(a, "a")?, path::extract(b, "b")?);
     let tol = tolerance(tol, path_scale(&pa).max(path_scale(&pb)), "tol")?;
     let fa = Flight { path: &pa, s0: s0_a, speed: speed_a };
@@ -142,8 +149,9 @@ pub fn separation_matrix<'py>(
     py: Python<'py>,
     paths: &Bound<'py, PyAny>,
     speeds: &Bound<'py, PyAny>,
-    tol: Option<f64>,
+    tol: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let tol = convert::opt_positive(tol, "tol")?;
     let ps: Vec<Path> = paths
         .try_iter()
         .map_err(|_| type_error("paths must be a sequence of PHPath"))?
@@ -188,16 +196,19 @@ pub fn separation_matrix<'py>(
 /// certified to ``tol`` (m; default 1e-6 of the scene size: the distance is
 /// only Lipschitz in time, so tighter tolerances cost much more).
 #[pyfunction]
-#[pyo3(signature = (path, speed, obstacle, offsets, s0 = 0.0, tol = None))]
+#[pyo3(signature = (path, speed, obstacle, offsets, s0 = None, tol = None))]
 pub fn moving_clearance(
     py: Python<'_>,
     path: &Bound<'_, PyAny>,
-    speed: f64,
+    speed: &Bound<'_, PyAny>,
     obstacle: &Bound<'_, PyAny>,
     offsets: &Bound<'_, PyAny>,
-    s0: f64,
-    tol: Option<f64>,
+    s0: Option<&Bound<'_, PyAny>>,
+    tol: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyMovingClearance> {
+    let speed = convert::real(speed, "speed")?;
+    let s0 = convert::opt_real(s0, "s0")?.unwrap_or(0.0);
+    let tol = convert::opt_positive(tol, "tol")?;
     let p = path::extract(path, "path")?;
     let s = shapes::extract(obstacle, "obstacle")?;
     let knots: Vec<(f64, C)> = convert::rows::<3>(offsets, "offsets")?.into_iter().map(|[t, x, y]| (t, C::new(x, y))).collect();

@@ -300,8 +300,13 @@ impl PyQuintic {
 
     /// ``n`` points (``(n, 2)``, m) along the curve, equally spaced in arc
     /// length (``uniform="arc"``, default) or in parameter (``"param"``).
-    #[pyo3(signature = (n, uniform = "arc"))]
-    fn sample<'py>(&self, py: Python<'py>, n: &Bound<'py, PyAny>, uniform: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    #[pyo3(signature = (n, uniform = None))]
+    fn sample<'py>(&self, py: Python<'py>, n: &Bound<'py, PyAny>, uniform: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let uniform = match uniform {
+            None => "arc".to_string(),
+            Some(u) => convert::choice(u, "uniform", &["arc", "param"])?,
+        };
+        let uniform = uniform.as_str();
         if n.is_instance_of::<pyo3::types::PyBool>() {
             return Err(type_error("n must be an integer >= 2, got bool"));
         }
@@ -334,8 +339,9 @@ impl PyQuintic {
 
     /// First parameter where the curve comes within ``margin`` (m) of the
     /// obstacle, with the point there: ``(t, (x, y))``, or None.
-    #[pyo3(signature = (obstacle, margin = 0.0))]
-    fn first_contact(&self, obstacle: &Bound<'_, PyAny>, margin: f64) -> PyResult<Option<(f64, (f64, f64))>> {
+    #[pyo3(signature = (obstacle, margin = None))]
+    fn first_contact(&self, obstacle: &Bound<'_, PyAny>, margin: Option<&Bound<'_, PyAny>>) -> PyResult<Option<(f64, (f64, f64))>> {
+        let margin = convert::opt_real(margin, "margin")?.unwrap_or(0.0);
         if !(margin.is_finite() && margin >= 0.0) {
             return Err(invalid_input(format!("margin must be finite and >= 0, got {margin}")));
         }

@@ -1,0 +1,431 @@
+"""The ``phfast`` command line.
+
+::
+
+    phfast paper [--out DIR] [--quick]          # the paper's experiment: tables, figures, report.md
+    phfast plan SCENARIO.toml [--method M] [--json FILE] [--plot FILE]
+    phfast sweep SCENARIO.toml [--step DEG] [--start-range A B] [--goal-range A B] [--out DIR]
+    phfast --version
+
+Scenario files: see :mod:`phfast.scenario` (and ``examples/README.md``).
+
+Exit codes: 0 success (an infeasible plan is a result, reported as such, and
+also exits 0); 2 bad arguments or bad input files (a one-line message on
+stderr, no traceback); 1 an unexpected error (``--debug`` shows the
+traceback); 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, TextIO
+
+from . import __version__
+from .errors import InvalidInputError
+
+__all__ = ["main", "ProgressBar", "heading_grid"]
+
+PLOT_HINT = 'pip install "phfast[plot]"'
+
+
+class UsageError(Exception):
+    """A bad argument found after parsing (exit code 2)."""
+
+
+# ----------------------------------------------------------------------------
+# Progress bar (stderr, no dependency)
+# ----------------------------------------------------------------------------
+
+
+class ProgressBar:
+    """A minimal progress bar for ``progress(done, total)`` callbacks.
+
+    On a terminal it redraws one line (at most ~10 times a second); otherwise
+    (logs, pipes, tests) it writes a line at 25 %, 50 %, 75 % and 100 %.
+    A call with ``done`` lower than the previous one, or a new ``total``,
+    starts a new bar (``run_paper`` runs two sweeps through one callback)."""
+
+    def __init__(self, label: str = "", stream: TextIO | None = None, width: int = 30) -> None:
+        self.label = label
+        self.stream = stream if stream is not None else sys.stderr
+        self.width = width
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._reset()
+
+    def _reset(self) -> None:
+        self.total = 0
+        self.done = 0
+        self.t0 = time.perf_counter()
+        self._last_draw = 0.0
+        self._milestone = 0
+        self._open = False  # a tty line is drawn and not yet ended
+
+    def __call__(self, done: int, total: int) -> None:
+        if total != self.total or done < self.done:
+            self.close()
+            self._reset()
+            self.total = total
+        self.done = done
+        now = time.perf_counter()
+        if self.tty:
+            if done >= total or now - self._last_draw >= 0.1:
+                self._last_draw = now
+                self.stream.write("\r" + self._line(now))
+                self._open = True
+                if done >= total:
+                    self.stream.write("\n")
+                    self._open = False
+                self.stream.flush()
+        else:
+            frac = done / total if total else 1.0
+            milestone = int(frac * 4)  # quarters
+            if milestone > self._milestone:
+                self._milestone = milestone
+                self.stream.write(self._line(now) + "\n")
+                self.stream.flush()
+
+    def _line(self, now: float) -> str:
+        total = max(self.total, 1)
+        frac = min(self.done / total, 1.0)
+        filled = int(round(frac * self.width))
+        bar = "#" * filled + "-" * (self.width - filled)
+        elapsed = now - self.t0
+        if 0 < self.done < self.total:
+            eta = f", {elapsed * (self.total - self.done) / self.done:.0f} s left"
+        else:
+            eta = ""
+        label = f"{self.label} " if self.label else ""
+        return f"{label}[{bar}] {self.done}/{self.total} {frac:4.0%} {elapsed:.1f} s{eta}"
+
+    def clear(self) -> None:
+        """Ends a partly drawn terminal line (before other output)."""
+        if self._open:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._open = False
+
+    def close(self) -> None:
+        self.clear()
+
+
+# ----------------------------------------------------------------------------
+# Helpers
+# ----------------------------------------------------------------------------
+
+
+def _err(msg: str) -> None:
+    print(f"phfast: error: {msg}", file=sys.stderr)
+
+
+def _note(msg: str) -> None:
+    print(f"phfast: {msg}", file=sys.stderr)
+
+
+def _plotting():
+    """``(module, None)`` if figures can be drawn, else ``(None, why)``."""
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is None:
+        return None, f"matplotlib is not installed: {PLOT_HINT}"
+    if importlib.util.find_spec(f"{__package__}.plotting") is None:
+        return None, "this installation of phfast has no plotting module (phfast.plotting)"
+    try:
+        from . import plotting
+    except Exception as e:  # ImportError, or a broken module
+        return None, f"phfast.plotting cannot be imported ({type(e).__name__}: {e})"
+    try:
+        ok = plotting.available()
+    except Exception as e:  # a broken plotting backend counts as unavailable
+        return None, f"plotting is not available ({type(e).__name__}: {e})"
+    if not ok:
+        return None, f"plotting is not available (matplotlib cannot be used): {PLOT_HINT}"
+    return plotting, None
+
+
+def _finite_or_none(v: Any) -> Any:
+    """JSON-safe values: NaN and infinities become null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _finite_or_none(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_finite_or_none(x) for x in v]
+    return v
+
+
+def _json_text(data: dict[str, Any]) -> str:
+    """Strict JSON (NaN and infinities as null), one top-level key a line."""
+    data = _finite_or_none(data)
+    body = ",\n".join(f"  {json.dumps(k)}: {json.dumps(v, allow_nan=False)}" for k, v in data.items())
+    return "{\n" + body + "\n}\n"
+
+
+def _fmt(v: float, unit: str = "", digits: int = 6) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "-"
+    if isinstance(v, float) and math.isinf(v):
+        return "inf" + (f" {unit}" if unit else "")
+    return f"{v:.{digits}g}" + (f" {unit}" if unit else "")
+
+
+def heading_grid(lo: float, hi: float, step: float) -> list[float]:
+    """Headings (degrees) from ``lo`` to ``hi`` by ``step``, ``hi`` included
+    unless the range spans a full turn (then ``lo + 360`` would repeat ``lo``)."""
+    if not (math.isfinite(lo) and math.isfinite(hi) and math.isfinite(step)):
+        raise UsageError(f"heading range and step must be finite, got {lo} {hi} step {step}")
+    if step <= 0:
+        raise UsageError(f"--step must be > 0 degrees, got {step:g}")
+    if hi < lo:
+        raise UsageError(f"a heading range must be A <= B, got {lo:g} {hi:g}")
+    full = hi - lo >= 360.0 - 1e-9
+    end = lo + 360.0 if full else hi
+    n = int(math.floor((end - lo) / step + 1e-9))
+    vals = [lo + k * step for k in range(n + 1)]
+    if full:
+        vals = [v for v in vals if v < lo + 360.0 - 1e-9]
+    return vals
+
+
+def _scenario(path: str):
+    from .scenario import load_scenario
+
+    return load_scenario(path)
+
+
+# ----------------------------------------------------------------------------
+# Subcommands
+# ----------------------------------------------------------------------------
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    from .experiments import run_paper
+
+    out = Path(args.out)
+    bar = ProgressBar("sweep")
+    no_plot_said = False
+
+    def log(msg: str) -> None:
+        nonlocal no_plot_said
+        if "matplotlib is not installed" in msg:  # said below, with the exact command
+            no_plot_said = True
+            return
+        bar.clear()
+        print(msg, flush=True)
+
+    t0 = time.perf_counter()
+    res = run_paper(out, quick=args.quick, progress=bar, log=log)
+    bar.close()
+    figures = res.get("figures") or []
+    print(f"report: {out / 'report.md'}  ({time.perf_counter() - t0:.1f} s)")
+    print(f"tables: {', '.join(sorted(p.name for p in out.iterdir() if p.suffix in ('.md', '.csv')))}")
+    if figures:
+        print(f"figures: {len(figures)} in {out}")
+    else:
+        why = _plotting()[1]
+        if no_plot_said or why:
+            _note(f"no figures: {why or 'matplotlib is not installed: ' + PLOT_HINT}; the tables are written")
+    return 0
+
+
+def _summary_text(sc, src: str, requested: str, r, seconds: float) -> str:
+    s, g = sc.start, sc.goal
+    kmax = "none" if sc.kappa_max is None else f"{sc.kappa_max:g} 1/m"
+    lines = [
+        f"scenario    {sc.name} ({src})",
+        f"start       ({s.x:g}, {s.y:g}) heading {s.heading_degrees:g} deg",
+        f"goal        ({g.x:g}, {g.y:g}) heading {g.heading_degrees:g} deg",
+        f"limits      kappa_max {kmax}, d_safe {sc.d_safe:g} m, {len(sc.obstacles)} obstacle(s)",
+        f"method      {r.method}" + (f" (chosen by {requested})" if requested != r.method else ""),
+        f"feasible    {'yes' if r.feasible else 'NO'}",
+        f"reason      {r.reason or '-'}",
+        f"case        {r.case.letter}{chr(39) if r.case.inverted else ''}",
+    ]
+    if r.waypoints:
+        wps = "; ".join(f"({w.x:.4g}, {w.y:.4g}, {w.heading_degrees:.4g} deg)" for w in r.waypoints)
+        lines.append(f"waypoints   {len(r.waypoints)}: {wps}")
+    else:
+        lines.append("waypoints   0")
+    lines += [
+        f"length      {_fmt(r.length, 'm')}",
+        f"energy      {_fmt(r.bending_energy, '1/m')}  (bending energy, integral of kappa^2 ds)",
+        f"max curv.   {_fmt(r.max_curvature, '1/m')}" + (f"  (bound {sc.kappa_max:g})" if sc.kappa_max is not None else ""),
+        f"clearance   {_fmt(r.min_clearance, 'm')}  (d_safe {sc.d_safe:g})",
+        f"iterations  {r.iterations}",
+        f"time        {seconds * 1e3:.1f} ms",
+    ]
+    return "\n".join(lines)
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    sc = _scenario(args.scenario)
+    plotting = None
+    if args.plot:
+        plotting, why = _plotting()
+        if plotting is None:
+            raise UsageError(f"--plot: {why}")
+    requested = args.method or sc.method
+    t0 = time.perf_counter()
+    r = sc.plan(requested)
+    dt = time.perf_counter() - t0
+    print(_summary_text(sc, args.scenario, requested, r, dt))
+    if args.json:
+        data: dict[str, Any] = {"scenario": sc.name, "source": str(args.scenario), "requested_method": requested}
+        data.update(r.summary())
+        data["time_ms"] = dt * 1e3
+        data["control_points"] = [seg.control_points.tolist() for seg in r.path.segments] if r.path is not None else []
+        data["units"] = {"length": "m", "bending_energy": "1/m", "max_curvature": "1/m", "min_clearance": "m",
+                         "waypoints": "[x m, y m, heading rad]", "control_points": "m, 6 per segment"}
+        Path(args.json).write_text(_json_text(data))
+        print(f"json        {args.json}")
+    if plotting is not None:
+        title = f"{sc.name}: {r.method}, {'feasible' if r.feasible else 'infeasible'}"
+        plotting.plot_plan(r, list(sc.obstacles), args.plot, title=title)
+        print(f"plot        {args.plot}")
+    if not r.feasible:
+        _note(f"no feasible path: {r.reason or 'unknown reason'} (the best attempt is reported above)")
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .experiments import SWEEP_METHODS, markdown_table, sweep, write_csv
+
+    sc = _scenario(args.scenario)
+    sdeg = heading_grid(args.start_range[0], args.start_range[1], args.step)
+    gdeg = heading_grid(args.goal_range[0], args.goal_range[1], args.step)
+    if args.workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    # The scenario's planner options go to the methods that take them.
+    methods = {k: dict(v) for k, v in SWEEP_METHODS.items()}
+    for label, m in methods.items():
+        keys = ("mode",) if m["method"] == "curvature" else ("rule", "mode", "objective")
+        m.update({k: v for k, v in sc.options.items() if k in keys})
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    n = len(sdeg) * len(gdeg)
+    print(
+        f"sweep of {sc.name}: {len(sdeg)} start x {len(gdeg)} goal headings = {n} pairs "
+        f"(positions and obstacles from {args.scenario}; its headings are replaced)",
+        file=sys.stderr,
+    )
+    bar = ProgressBar("sweep")
+    res = sweep(sc, sdeg, gdeg, methods=methods, progress=bar, workers=args.workers)
+    bar.close()
+    rows = res.summary()
+    print(markdown_table(rows), end="")
+    write_csv(rows, out / "sweep_summary.csv")
+    pairs = []
+    for i, s in enumerate(res.start_deg):
+        for j, g in enumerate(res.goal_deg):
+            row: dict[str, Any] = {"start_deg": float(s), "goal_deg": float(g), "case": str(res.case[i, j])}
+            for m in res.feasible:
+                row[f"feasible_{m}"] = bool(res.feasible[m][i, j])
+                row[f"energy_{m}"] = float(res.energy[m][i, j])
+                row[f"length_m_{m}"] = float(res.length[m][i, j])
+            pairs.append(row)
+    write_csv(pairs, out / "sweep_pairs.csv")
+    print(f"\n{n} pairs in {res.seconds:.1f} s; wrote {out / 'sweep_summary.csv'} and {out / 'sweep_pairs.csv'}")
+    return 0
+
+
+# ----------------------------------------------------------------------------
+# Parser and entry point
+# ----------------------------------------------------------------------------
+
+
+def _method_choices() -> tuple[str, ...]:
+    from .scenario import METHODS
+
+    return METHODS
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="phfast",
+        description="Pythagorean-hodograph path planning for UAVs (the paper's experiment, scenario files, sweeps).",
+        epilog="Exit codes: 0 ok (an infeasible plan included), 2 bad arguments or input files, 1 unexpected error.",
+    )
+    p.add_argument("--version", action="version", version=f"phfast {__version__}")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+
+    pp = sub.add_parser("paper", help="run the paper's experiment and write tables, figures and report.md",
+                        description="Runs the paper's experiment (methods table, obstacle placements, heading sweeps) "
+                        "and writes Markdown/CSV tables, figures (with matplotlib) and report.md to DIR.")
+    pp.add_argument("--out", default="phfast-paper", metavar="DIR", help="output directory (default: %(default)s)")
+    pp.add_argument("--quick", action="store_true", help="coarse sweeps (seconds instead of minutes)")
+    pp.set_defaults(func=cmd_paper)
+
+    pl = sub.add_parser("plan", help="plan one scenario file and print a summary",
+                        description="Plans the scenario of a TOML file and prints a summary; "
+                        "an infeasible result is reported and still exits 0.")
+    pl.add_argument("scenario", metavar="SCENARIO.toml")
+    pl.add_argument("--method", choices=_method_choices(), help="override the scenario's method")
+    pl.add_argument("--json", metavar="FILE", help="write the result (summary and control points) as JSON")
+    pl.add_argument("--plot", metavar="FILE", help="draw the path and obstacles to FILE (needs matplotlib)")
+    pl.set_defaults(func=cmd_plan)
+
+    sw = sub.add_parser("sweep", help="plan a scenario for a grid of start and goal headings",
+                        description="Plans the scenario's positions and obstacles for every pair of start and goal "
+                        "headings (degrees; a range includes B unless it spans a full turn) with the baseline and "
+                        "the waypoint method, prints the summary table and writes CSV.")
+    sw.add_argument("scenario", metavar="SCENARIO.toml")
+    sw.add_argument("--step", type=float, default=15.0, metavar="DEG", help="heading step (default: %(default)s)")
+    sw.add_argument("--start-range", type=float, nargs=2, default=(0.0, 360.0), metavar=("A", "B"),
+                    help="start headings, degrees (default: 0 360)")
+    sw.add_argument("--goal-range", type=float, nargs=2, default=(0.0, 360.0), metavar=("A", "B"),
+                    help="goal headings, degrees (default: 0 360)")
+    sw.add_argument("--workers", type=int, default=2, help="threads (default: %(default)s)")
+    sw.add_argument("--out", default="phfast-sweep", metavar="DIR", help="output directory (default: %(default)s)")
+    sw.set_defaults(func=cmd_sweep)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line; returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(list(argv) if argv is not None else None)
+    except SystemExit as e:  # --help, --version, argparse errors (code 2)
+        return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
+    if not getattr(args, "command", None):
+        parser.print_usage(sys.stderr)
+        _err("a command is required: paper, plan or sweep (see phfast --help)")
+        return 2
+    try:
+        return args.func(args)
+    except (UsageError, InvalidInputError) as e:  # includes ScenarioError
+        _err(str(e))
+        return 2
+    except BrokenPipeError:  # e.g. phfast sweep ... | head
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass
+        return 0
+    except OSError as e:  # cannot write an output file, ...
+        if getattr(e, "filename", None) and e.strerror:
+            _err(f"{e.filename}: {e.strerror}")
+        else:
+            _err(str(e))
+        return 2
+    except KeyboardInterrupt:
+        _err("interrupted")
+        return 130
+    except Exception as e:
+        if args.debug or os.environ.get("PHFAST_DEBUG"):
+            traceback.print_exc()
+        _err(f"unexpected {type(e).__name__}: {e}" + ("" if args.debug else " (run with --debug for the traceback)"))
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
