@@ -18,6 +18,7 @@ traceback); 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import math
 import os
@@ -67,6 +68,7 @@ class ProgressBar:
         self._last_draw = 0.0
         self._milestone = 0
         self._open = False  # a tty line is drawn and not yet ended
+        self._last_len = 0
 
     def __call__(self, done: int, total: int) -> None:
         if total != self.total or done < self.done:
@@ -78,7 +80,10 @@ class ProgressBar:
         if self.tty:
             if done >= total or now - self._last_draw >= 0.1:
                 self._last_draw = now
-                self.stream.write("\r" + self._line(now))
+                line = self._line(now)
+                # Pad over the end of a longer previous line.
+                self.stream.write("\r" + line.ljust(self._last_len))
+                self._last_len = len(line)
                 self._open = True
                 if done >= total:
                     self.stream.write("\n")
@@ -99,7 +104,8 @@ class ProgressBar:
         bar = "#" * filled + "-" * (self.width - filled)
         elapsed = now - self.t0
         if 0 < self.done < self.total:
-            eta = f", {elapsed * (self.total - self.done) / self.done:.0f} s left"
+            left = elapsed * (self.total - self.done) / self.done
+            eta = f", {left:.0f} s left" if left >= 1 else ", <1 s left"
         else:
             eta = ""
         label = f"{self.label} " if self.label else ""
@@ -287,7 +293,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         print(f"json        {args.json}")
     if plotting is not None:
         title = f"{sc.name}: {r.method}, {'feasible' if r.feasible else 'infeasible'}"
-        plotting.plot_plan(r, list(sc.obstacles), args.plot, title=title)
+        extra = {"d_safe": sc.d_safe, "kappa_max": sc.kappa_max}  # passed when plot_plan takes them
+        try:
+            params = inspect.signature(plotting.plot_plan).parameters
+            extra = {k: v for k, v in extra.items() if k in params}
+        except (TypeError, ValueError):
+            extra = {}
+        plotting.plot_plan(r, list(sc.obstacles), args.plot, title=title, **extra)
         print(f"plot        {args.plot}")
     if not r.feasible:
         _note(f"no feasible path: {r.reason or 'unknown reason'} (the best attempt is reported above)")
@@ -340,6 +352,57 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 # ----------------------------------------------------------------------------
 
 
+def cmd_swarm(args: argparse.Namespace) -> int:
+    from .swarm import plan_swarm, simulate
+    from .swarm_io import load_swarm
+
+    sc = load_swarm(args.scenario)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    plan = plan_swarm(sc)
+    t_plan = time.perf_counter() - t0
+    print(f"swarm {sc.name}: {sc.n} UAVs, {len(sc.obstacles)} known / {len(sc.popups)} pop-up / "
+          f"{len(sc.moving)} moving obstacles")
+    print(f"  plan      {'feasible' if plan.feasible else 'INFEASIBLE: ' + str(plan.reason)} ({t_plan * 1e3:.1f} ms)")
+    data: dict[str, Any] = {"scenario": sc.name, "plan": plan.summary(), "plan_ms": t_plan * 1e3}
+    if plan.feasible:
+        print(f"  arrival   {plan.arrival_time:.4f} s, min separation {plan.min_separation:.4g} m (d_sep {sc.d_sep} m)")
+        for v in plan.vehicles:
+            print(f"  UAV {v.index:<3} length {v.length:10.4f} m  speed {v.speed:7.4f} m/s  "
+                  f"clearance {v.min_clearance:8.4g} m  max curvature {v.max_curvature:.4g} 1/m")
+        for r in plan.repairs:
+            print(f"  repair    {r}")
+        bar = None if args.quiet else ProgressBar("flight")
+        t0 = time.perf_counter()
+        tl = simulate(plan, dt=args.dt, progress=bar)
+        if bar is not None:
+            bar.close()
+        t_sim = time.perf_counter() - t0
+        data["flight"] = tl.summary()
+        data["flight_ms"] = t_sim * 1e3
+        print(f"  flight    {'ok' if tl.feasible else 'FAILED: ' + str(tl.reason)} ({t_sim * 1e3:.1f} ms): "
+              f"arrival spread {tl.arrival_spread:.3g} s, min separation {tl.min_separation:.4g} m, "
+              f"min clearance {tl.min_clearance:.4g} m")
+        for e in tl.events:
+            if e.kind != "arrived":
+                print(f"  t={e.time:8.3f} s  UAV {e.vehicle}: {e.kind} {e.detail}")
+        pl = _plotting()
+        if pl is None:
+            _note('matplotlib is not installed: no figures. Install with: pip install "phfast[plot]"')
+        else:
+            from . import swarm_plots
+
+            figs = [swarm_plots.plot_swarm_plan(plan, out / "swarm_plan.png"), swarm_plots.plot_flight(plan, tl, out / "swarm_flight.png")]
+            if not args.no_gif:
+                figs.append(swarm_plots.animate_flight(plan, tl, out / "swarm_flight.gif"))
+            data["figures"] = figs
+            print("  figures   " + ", ".join(figs))
+    (out / "swarm.json").write_text(_json_text(data))
+    print(f"  wrote     {out / 'swarm.json'}")
+    return 0
+
+
 def _method_choices() -> tuple[str, ...]:
     from .scenario import METHODS
 
@@ -385,6 +448,17 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, default=2, help="threads (default: %(default)s)")
     sw.add_argument("--out", default="phfast-sweep", metavar="DIR", help="output directory (default: %(default)s)")
     sw.set_defaults(func=cmd_sweep)
+
+    sm = sub.add_parser("swarm", help="plan a swarm scenario cooperatively and simulate its flight",
+                        description="Plans every UAV of a swarm TOML file (simultaneous arrival, separation), flies "
+                        "the plan re-planning around pop-up obstacles, prints the metrics and writes JSON, figures "
+                        "and an animated GIF to DIR.")
+    sm.add_argument("scenario", metavar="SWARM.toml")
+    sm.add_argument("--out", default="phfast-swarm", metavar="DIR", help="output directory (default: %(default)s)")
+    sm.add_argument("--dt", type=float, default=0.05, help="simulation time step, s (default: %(default)s)")
+    sm.add_argument("--no-gif", action="store_true", help="skip the animation (the slowest output)")
+    sm.add_argument("--quiet", action="store_true", help="no progress bar")
+    sm.set_defaults(func=cmd_swarm)
     return p
 
 
@@ -397,7 +471,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
     if not getattr(args, "command", None):
         parser.print_usage(sys.stderr)
-        _err("a command is required: paper, plan or sweep (see phfast --help)")
+        _err("a command is required: paper, plan, sweep or swarm (see phfast --help)")
         return 2
     try:
         return args.func(args)

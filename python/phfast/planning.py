@@ -401,9 +401,15 @@ def _chain_scores(
     kappa_max: float | None,
     d_safe: float,
     objective: Objective,
+    second_obstacles: Sequence[Obstacle] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per candidate chain: feasible, objective value (inf if infeasible or
-    degenerate) and violation measure."""
+    degenerate) and violation measure. The first half is checked against
+    ``obstacles``, the second against ``second_obstacles`` (default: the
+    same): a waypoint is inserted for one obstacle at a time, and obstacles
+    further along are handled by the next waypoint."""
+    if second_obstacles is None:
+        second_obstacles = obstacles
     m = len(wps)
     feasible = np.zeros(m, bool)
     value = np.full(m, np.inf)
@@ -414,7 +420,7 @@ def _chain_scores(
     idx = np.flatnonzero(ok_w)
     first, second = _chains_batch(a, b, wps[idx], kscale[idx])
     c1, k1, l1 = _score_segments(first, obstacles, d_safe)
-    c2, k2, l2 = _score_segments(second, obstacles, d_safe)
+    c2, k2, l2 = _score_segments(second, second_obstacles, d_safe)
     clear, kappa = np.minimum(c1, c2), np.maximum(k1, k2)
     scale = max(1.0, a.distance_to(b))
     ok = _feasible_mask(clear, kappa, kappa_max, d_safe, scale)
@@ -442,10 +448,11 @@ def _best_chain(
     kappa_max: float | None,
     d_safe: float,
     objective: Objective,
+    second_obstacles: Sequence[Obstacle] | None = None,
 ) -> tuple[int | None, np.ndarray]:
     """Index of the best feasible candidate (or None) and the per-candidate
     violation measure used to pick the least bad one."""
-    feasible, value, violation = _chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective)
+    feasible, value, violation = _chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective, second_obstacles)
     if not feasible.any():
         return None, violation
     return int(np.argmin(value)), violation
@@ -468,11 +475,11 @@ def _insert_waypoint(
     history: list[tuple[float, float, float, np.ndarray]] = []
     if rule == "search":
         wps, ks = _search_candidates(a, b, obstacle, d_safe)
-        j, _ = _best_chain(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
+        j, _ = _best_chain(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle])
         if j is None:
             return None, 1, history
         best = (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j])
-        best = _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective)
+        best = _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle])
         return best, 1, [best]
     # The iterative process: magnitudes, then the safety margin, then the
     # waypoint angle, widening each round until a feasible chain appears.
@@ -500,7 +507,7 @@ def _insert_waypoint(
         if not rows:
             continue
         wps, ks, rounds = np.array(rows, float), np.array(ks_rows, float), np.array(round_of)
-        feasible, value, violation = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
+        feasible, value, violation = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle])
         for r in range(rounds.min(), rounds.max() + 1):
             in_round = np.flatnonzero(rounds == r)
             if in_round.size == 0:
@@ -514,28 +521,12 @@ def _insert_waypoint(
                 jj = int(in_round[int(np.argmin(violation[in_round]))])
                 history.append((float(wps[jj, 0]), float(wps[jj, 1]), float(wps[jj, 2]), ks[jj]))
     return None, len(schedule), history
-    wps, ks, round_of = np.array(rows, float), np.array(ks_rows, float), np.array(round_of)
-    feasible, value, violation = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective)
-    for r in range(len(schedule)):
-        in_round = np.flatnonzero(round_of == r)
-        if in_round.size == 0:
-            continue
-        viol = violation[in_round]
-        jj = int(in_round[int(np.argmin(viol))])
-        ok = in_round[feasible[in_round]]
-        if ok.size:
-            j = int(ok[int(np.argmin(value[ok]))])
-            history.append((float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]))
-            return (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]), r + 1, history
-        if r < 8 or r == len(schedule) - 1:  # keep the figure readable
-            history.append((float(wps[jj, 0]), float(wps[jj, 1]), float(wps[jj, 2]), ks[jj]))
-    return None, len(schedule), history
 
 
 def _search_candidates(a: Pose, b: Pose, obstacle: Obstacle, d_safe: float) -> tuple[np.ndarray, np.ndarray]:
-    """The search rule's candidate set: waypoint angle every 10 degrees, both
-    tangent headings and the table's heading, three radial margins and a
-    few tangent-magnitude patterns."""
+    """The search rule's candidate set: waypoint angle every 15 degrees,
+    both tangent headings and the table's heading, four radial margins and
+    eight tangent-magnitude patterns."""
     (cx, cy), rd = obstacle.enclosing_circle()
     table = intermediate_heading(a, b, "paper")
     rows = []
@@ -556,7 +547,7 @@ def _search_candidates(a: Pose, b: Pose, obstacle: Obstacle, d_safe: float) -> t
     return wps, ks
 
 
-def _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, rounds: int = 10):
+def _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, second_obstacles=None, rounds: int = 10):
     """Coordinate pattern search on (x, y, heading, 4 magnitudes) of a
     feasible waypoint, batch-evaluated, keeping feasibility."""
     x = np.array([best[0], best[1], best[2], *np.log(best[3])], dtype=float)
@@ -564,7 +555,7 @@ def _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, rounds
     steps = np.array([0.05 * scale, 0.05 * scale, math.radians(5), 0.2, 0.2, 0.2, 0.2])
 
     def value(xs: np.ndarray) -> np.ndarray:
-        return _chain_scores(a, b, xs[:, :3], np.exp(xs[:, 3:]), obstacles, kappa_max, d_safe, objective)[1]
+        return _chain_scores(a, b, xs[:, :3], np.exp(xs[:, 3:]), obstacles, kappa_max, d_safe, objective, second_obstacles)[1]
 
     cur = value(x[None, :])[0]
     for _ in range(rounds):
@@ -769,10 +760,11 @@ def plan(
     ``method``: ``"direct"`` (the plain PH quintic), ``"curvature"`` (the
     baseline), ``"waypoint"`` (the paper's method; ``rule=``, ``mode=``,
     ``objective=`` are passed on) or ``"auto"``: the plain quintic if it is
-    feasible, else the feasible one of the two methods with the lower
-    ``bending_energy * length`` (the waypoint method when neither is
-    feasible). The product is dimensionless and scale-free; energy alone
-    rewards long detours, whose wide loops bend little."""
+    feasible, else the shorter feasible result of the two methods (ties: the
+    lower bending energy; the waypoint method's result when neither is
+    feasible). Shortest, not least energy: the baseline's least-energy
+    curve is often a wide loop many times the chord long, which bends
+    little but is no sensible path."""
     s, g, kappa_max, d_safe = _check_args(start, goal, kappa_max, d_safe)
     _check_options(method, options)
     try:
@@ -795,5 +787,5 @@ def plan(
     wp = plan_waypoint(s, g, obs, kappa_max, d_safe, **wp_options)
     feasible = [r for r in (base, wp) if r.feasible]
     if feasible:
-        return min(feasible, key=lambda r: r.bending_energy * r.length)
+        return min(feasible, key=lambda r: (r.length, r.bending_energy))
     return wp

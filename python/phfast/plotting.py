@@ -9,7 +9,7 @@ global state is never touched), so they can be made from worker threads.
 Conventions in every panel: equal aspect; obstacles filled grey with their
 safety zone (the obstacle grown by ``d_safe``, exact: a rounded polygon or a
 larger disk) shaded around them; the start pose as a green arrow, the goal
-pose as a red arrow (the paper's convention), intermediate poses in orange;
+pose as a red arrow (the paper's convention), intermediate poses in gold (black edge);
 legends give each path's length ``L`` (m), bending energy ``E`` (1/m) and
 maximum curvature (1/m).
 
@@ -63,7 +63,7 @@ __all__ = [
 DPI = 120
 START_COLOR = "tab:green"
 GOAL_COLOR = "tab:red"
-WAYPOINT_COLOR = "tab:orange"
+WAYPOINT_COLOR = "gold"  # drawn with a black edge
 OBSTACLE_COLOR = "0.45"
 SAFETY_COLOR = "tab:red"
 #: Colours of the methods (labels of experiments.METHODS) in every figure.
@@ -282,9 +282,11 @@ def draw_pose(ax: Any, pose: Pose, color: str = START_COLOR, label: str | None =
     """A pose as an arrow (tail at the position) with a dot at the position."""
     L = _arrow_length(ax, length)
     dx, dy = L * math.cos(pose.heading), L * math.sin(pose.heading)
+    edge = "k" if color == WAYPOINT_COLOR else color
     ax.arrow(pose.x, pose.y, dx, dy, width=0.06 * L, head_width=0.32 * L, head_length=0.36 * L,
-             length_includes_head=True, color=color, label=label, zorder=6, **kw)
-    ax.plot([pose.x], [pose.y], "o", color=color, ms=4, zorder=6)
+             length_includes_head=True, facecolor=color, edgecolor=edge, linewidth=0.7, label=label,
+             zorder=6, **kw)
+    ax.plot([pose.x], [pose.y], "o", color=color, mec=edge, ms=4, zorder=6)
 
 
 def _deg(p: Pose) -> str:
@@ -413,7 +415,7 @@ def _scene_arrow(paths: Sequence[Any], obstacles: Sequence[Any]) -> float:
 
 
 def _draw_waypoints(ax: Any, waypoints: Sequence[Pose], length: float, label: bool | str = True) -> None:
-    """Intermediate poses as orange arrows (``label``: True, False or a tag)."""
+    """Intermediate poses as gold arrows (``label``: True, False or a tag)."""
     tag = f" ({label})" if isinstance(label, str) else ""
     for i, w in enumerate(waypoints):
         lab = f"intermediate pose{tag} {_deg(w)}" if (label and i == 0) else None
@@ -449,7 +451,7 @@ def plot_plan(
         draw_path(ax, result.path, path_label(result.method, result=result), color="tab:blue")
         draw_endpoints(ax, result.path.start, result.path.end, L)
         _draw_waypoints(ax, result.waypoints, L)
-    t = title or f"{label} — case {result.case.letter}{chr(39) if result.case.inverted else ''}"
+    t = title or f"{label} — case {_case_str(result.case)}"
     if result.reason:
         t += f"\n{result.reason}"
     _finish_map(ax, t)
@@ -483,6 +485,10 @@ def fig_path_obstacle(target: Any, sc: Scenario, results: Mapping[str, Any]) -> 
     _finish_map(ax, f"Fig. 11 — the PH path with the obstacle (case {c.letter}, {'safe' if c.safe else 'unsafe'})\n"
                     f"min clearance {r.min_clearance:.3g} m: {r.reason or 'clear'}")
     return _save(fig, target)
+
+
+def _case_str(c: Any) -> str:
+    return c.letter + ("'" if c.inverted else "")
 
 
 def _k_over_chord(seg: PHQuintic) -> float:
@@ -553,9 +559,7 @@ def fig_proposed(target: Any, sc: Scenario, results: Mapping[str, Any], label: s
     draw_path(ax, r.path, path_label(label, result=r), color=METHOD_COLORS.get(label, "tab:orange"))
     draw_endpoints(ax, sc.start, sc.goal, L)
     _draw_waypoints(ax, r.waypoints, L)
-    halves = ", ".join(
-        f"{classify(a, b).letter}" for a, b in zip([sc.start, *r.waypoints], [*r.waypoints, sc.goal])
-    )
+    halves = ", ".join(_case_str(classify(a, b)) for a, b in zip([sc.start, *r.waypoints], [*r.waypoints, sc.goal]))
     _finish_map(ax, f"Fig. 14 — the proposed method ({label}); segment cases: {halves}\n"
                     f"{r.iterations} iteration(s), min clearance {r.min_clearance:.3g} m")
     return _save(fig, target)
@@ -576,7 +580,7 @@ def fig_curvature_constraint(target: Any, sc: Scenario, results: Mapping[str, An
     _finish_map(ax, f"Fig. 15 — the proposed path with the curvature constraint ({label})")
     draw_curvature(axk, r.path, sc.kappa_max, label, color=col)
     for s in np.asarray(r.path.breakpoints)[1:-1]:
-        axk.axvline(s, color=WAYPOINT_COLOR, lw=0.8, ls=":")
+        axk.axvline(s, color="0.3", lw=0.8, ls=":")
     axk.legend(fontsize=8)
     axk.set_title(f"max|κ| = {r.max_curvature:.3g} 1/m ≤ κ_max = {sc.kappa_max:g} 1/m: "
                   f"{'yes' if sc.kappa_max is None or r.max_curvature <= sc.kappa_max * (1 + 1e-12) else 'no'}"
@@ -689,11 +693,11 @@ def fig_cases(target: Any) -> str | None:
             draw_path(ax, direct, "default PH: " + f"E = {direct.bending_energy:.3g}", color="tab:blue")
         else:
             ax.add_patch(CirclePatch(circle.center, circle.radius, facecolor="none", edgecolor="0.5", ls="--", lw=0.8,
-                                     label="obstacle's circle (illustrative)"))
+                                     label="circle W is tangent to (illustrative)"))
             draw_path(ax, direct, f"default PH: E = {direct.bending_energy:.3g}", color="0.55", lw=1.2, ls="--")
             p = PHPath([PHQuintic.from_poses(start, w), PHQuintic.from_poses(w, goal)])
             c1, c2 = classify(start, w), classify(w, goal)
-            draw_path(ax, p, f"via pose: E = {p.bending_energy:.3g} (halves {c1.letter}, {c2.letter})",
+            draw_path(ax, p, f"via pose: E = {p.bending_energy:.3g} (halves {_case_str(c1)}, {_case_str(c2)})",
                       color="tab:blue")
             draw_pose(ax, w, WAYPOINT_COLOR, f"θ_iwp = {math.degrees(w.heading) % 360:.0f}°", L)
         draw_endpoints(ax, start, goal, L, label=False)
@@ -706,7 +710,7 @@ def fig_cases(target: Any) -> str | None:
         ax.grid(True, alpha=0.25)
         ax.tick_params(labelsize=7)
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), fontsize=7, frameon=False)
-    f.suptitle("The paper's cases a–j (start green, goal red, intermediate pose orange; world-frame quadrants)",
+    f.suptitle("The paper's cases a–j (start green, goal red, intermediate pose gold; world-frame quadrants; ' = inverted)",
                fontsize=11)
     return _save(fig, target)
 

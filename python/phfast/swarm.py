@@ -302,50 +302,40 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     """Offline cooperative plan (see the module docstring)."""
     sc = scenario
     repairs: list[str] = []
-    results: list[PlanResult] = []
-    known: list[list[Obstacle]] = []
-    for i in range(sc.n):
-        obs = list(sc.obstacles)
-        r = _plan_vehicle(sc, i, obs)
-        # Moving obstacles: re-plan around their stand-ins (a few rounds).
-        for _ in range(3):
-            if not sc.moving or r.path is None:
-                break
-            extra = _virtual_obstacles(sc, r.path, sc.speed, obs)
-            if not extra:
-                break
-            obs = obs + extra
-            repairs.append(f"vehicle {i}: re-planned around {len(extra)} moving obstacle(s)")
-            r = _plan_vehicle(sc, i, obs)
-        results.append(r)
-        known.append(obs)
-    bad = [i for i, r in enumerate(results) if not r.feasible]
-    if bad:
-        i = bad[0]
-        return _infeasible(sc, results, repairs, f"vehicle {i} has no feasible path: {results[i].reason}")
-    paths = [r.path for r in results]
-    # Simultaneous arrival: lengthen the shorter paths to the longest.
-    target = max(p.length for p in paths)
-    speeds = [sc.speed] * sc.n
-    for i, p in enumerate(paths):
-        if abs(p.length - target) <= LENGTH_TOL * target:
-            continue
-        q = lengthen_to(p, target, known[i], sc.kappa_max, sc.d_safe)
-        if q is not None:
-            paths[i] = q
-            repairs.append(f"vehicle {i}: lengthened {p.length:.6g} m -> {target:.6g} m")
-        else:
-            speeds[i] = sc.speed * p.length / target
-            repairs.append(f"vehicle {i}: length kept ({p.length:.6g} m), speed {speeds[i]:.6g} m/s")
-    arrival = target / sc.speed
-    if any(not (sc.v_min <= v <= sc.v_max) for v in speeds):
-        # A common arrival time that fits every speed bound, if any.
-        lens = np.array([p.length for p in paths])
-        t_lo, t_hi = float((lens / sc.v_max).max()), float((lens / sc.v_min).min())
-        if t_lo > t_hi:
-            return _infeasible(sc, results, repairs, "no common arrival time keeps every speed within [v_min, v_max]")
-        arrival = min(max(arrival, t_lo), t_hi)
-        speeds = list(lens / arrival)
+    known: list[list[Obstacle]] = [list(sc.obstacles) for _ in range(sc.n)]
+    speeds_guess = [sc.speed] * sc.n
+    for _round in range(4):
+        results = []
+        for i in range(sc.n):
+            r = _plan_vehicle(sc, i, known[i])
+            # Moving obstacles: re-plan around their stand-ins (a few rounds).
+            for _ in range(3):
+                if not sc.moving or r.path is None:
+                    break
+                extra = _virtual_obstacles(sc, r.path, speeds_guess[i], known[i])
+                if not extra:
+                    break
+                known[i] = known[i] + extra
+                repairs.append(f"vehicle {i}: re-planned around {len(extra)} moving obstacle(s)")
+                r = _plan_vehicle(sc, i, known[i])
+            results.append(r)
+        bad = [i for i, r in enumerate(results) if not r.feasible]
+        if bad:
+            i = bad[0]
+            return _infeasible(sc, results, repairs, f"vehicle {i} has no feasible path: {results[i].reason}")
+        eq = _equalise(sc, [r.path for r in results], known, repairs)
+        if isinstance(eq, str):
+            return _infeasible(sc, results, repairs, eq)
+        paths, speeds, arrival = eq
+        # The final speeds may differ from the cruise speed the moving
+        # obstacles were avoided at: check again, and go round if needed.
+        moved = False
+        for i in range(sc.n):
+            if sc.moving and _virtual_obstacles(sc, paths[i], speeds[i], known[i]):
+                speeds_guess[i] = speeds[i]
+                moved = True
+        if not moved:
+            break
     # No inter-collision: certified pairwise separations, repaired pairwise.
     seps = _separations(paths, speeds)
     for _round in range(3 * sc.n):
@@ -370,13 +360,58 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
                 break
         if not fixed:
             break
+    def clearance(i: int) -> float:
+        # Real obstacles only (the moving ones in time), not their stand-ins.
+        c = _min_clear(paths[i], sc.obstacles)
+        for m in sc.moving:
+            c = min(c, moving_clearance(paths[i], speeds[i], m).distance)
+        return c
+
     vehicles = tuple(
-        VehiclePlan(i, paths[i], speeds[i], results[i], _min_clear(paths[i], known[i]), paths[i].max_curvature)
-        for i in range(sc.n)
+        VehiclePlan(i, paths[i], speeds[i], results[i], clearance(i), paths[i].max_curvature) for i in range(sc.n)
     )
-    ok = sc.n < 2 or seps.min() >= sc.d_sep
+    ok = bool(sc.n < 2 or seps.min() >= sc.d_sep)
     reason = None if ok else f"minimum separation {seps.min():.4g} m < d_sep = {sc.d_sep} m could not be repaired"
+    # Moving obstacles, at the final speeds (which may differ from cruise).
+    for v in vehicles:
+        for k, m in enumerate(sc.moving):
+            mc = moving_clearance(v.path, v.speed, m)
+            if mc.distance < sc.d_safe and ok:
+                ok, reason = False, (
+                    f"vehicle {v.index} comes within {mc.distance:.4g} m of moving obstacle {k} "
+                    f"at t = {mc.time:.4g} s (d_safe = {sc.d_safe} m)"
+                )
     return SwarmPlan(sc, vehicles, arrival, seps, tuple(repairs), ok, reason)
+
+
+def _equalise(
+    sc: SwarmScenario, paths: list[PHPath], known: list[list[Obstacle]], repairs: list[str]
+) -> tuple[list[PHPath], list[float], float] | str:
+    """Simultaneous arrival: the shorter paths lengthened to the longest
+    (branches held), else their speeds lowered; a common arrival time within
+    the speed bounds. Returns (paths, speeds, arrival time) or a reason."""
+    paths = list(paths)
+    target = max(p.length for p in paths)
+    speeds = [sc.speed] * sc.n
+    for i, p in enumerate(paths):
+        if abs(p.length - target) <= LENGTH_TOL * target:
+            continue
+        q = lengthen_to(p, target, known[i], sc.kappa_max, sc.d_safe)
+        if q is not None:
+            paths[i] = q
+            repairs.append(f"vehicle {i}: lengthened {p.length:.6g} m -> {target:.6g} m")
+        else:
+            speeds[i] = sc.speed * p.length / target
+            repairs.append(f"vehicle {i}: length kept ({p.length:.6g} m), speed {speeds[i]:.6g} m/s")
+    arrival = target / sc.speed
+    if any(not (sc.v_min <= v <= sc.v_max) for v in speeds):
+        lens = np.array([p.length for p in paths])
+        t_lo, t_hi = float((lens / sc.v_max).max()), float((lens / sc.v_min).min())
+        if t_lo > t_hi:
+            return "no common arrival time keeps every speed within [v_min, v_max]"
+        arrival = min(max(arrival, t_lo), t_hi)
+        speeds = list(lens / arrival)
+    return paths, speeds, arrival
 
 
 def _min_clear(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
@@ -555,6 +590,13 @@ def simulate(
         min_sep = math.inf
     all_obs = list(sc.obstacles) + list(sc.popups)
     min_clear = min((min((_min_clear(l.path, all_obs) for l in ls), default=math.inf) for ls in legs), default=math.inf)
+    # Moving obstacles: their distance to every vehicle at the sample times.
+    for m in sc.moving:
+        for k, t in enumerate(times):
+            o = m.at(float(t))
+            for i in range(sc.n):
+                min_clear = min(min_clear, o.distance_to(positions[i, k]))
+    feasible = bool(feasible)
     if feasible and sc.n > 1 and min_sep < sc.d_sep * (1 - 1e-9):
         feasible, reason = False, f"separation {min_sep:.4g} m < d_sep in flight"
     return Timeline(times, positions, legs, events, arrival, min_sep, min_clear, feasible, reason)
@@ -596,25 +638,36 @@ def _replan(
     remaining = swarm.arrival_time - t
     if remaining <= 0:
         return None, "no time left to re-plan"
-    r = plan(here, goal, known, sc.kappa_max, sc.d_safe, "auto")
-    if not r.feasible or r.path is None:
-        return None, f"no feasible path from the current pose: {r.reason}"
     target = leg.speed * remaining
-    candidates: list[tuple[PHPath, float]] = []
-    if r.path.length <= target:
-        for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
-            q = lengthen_to(r.path, target, known, sc.kappa_max, sc.d_safe, ratio=ratio)
-            if q is not None:
-                candidates.append((q, leg.speed))
-    v = r.path.length / remaining
-    if sc.v_min <= v <= sc.v_max:
-        candidates.append((r.path, v))
-    if not candidates:
-        return None, f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds"
-    for path, speed in candidates:
-        new = _Leg(path, speed, t)
-        if _separation_ok(sc, legs, i, new, t):
-            return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s)"
+    tried_any = False
+    last_reason = "no feasible path from the current pose"
+    # The default planner first, then the other waypoint rules: each gives a
+    # differently shaped path, which may keep the separation where another
+    # does not.
+    for method, opts in (("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "paper"})):
+        r = plan(here, goal, known, sc.kappa_max, sc.d_safe, method, **opts)
+        if not r.feasible or r.path is None:
+            last_reason = f"no feasible path from the current pose: {r.reason}"
+            continue
+        candidates: list[tuple[PHPath, float]] = []
+        if r.path.length <= target:
+            for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
+                q = lengthen_to(r.path, target, known, sc.kappa_max, sc.d_safe, ratio=ratio)
+                if q is not None:
+                    candidates.append((q, leg.speed))
+        v = r.path.length / remaining
+        if sc.v_min <= v <= sc.v_max:
+            candidates.append((r.path, v))
+        if not candidates:
+            last_reason = f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds"
+            continue
+        tried_any = True
+        for path, speed in candidates:
+            new = _Leg(path, speed, t)
+            if _separation_ok(sc, legs, i, new, t):
+                return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s)"
+    if not tried_any:
+        return None, last_reason
     return None, "every re-planned path comes closer than d_sep to another vehicle"
 
 

@@ -72,13 +72,6 @@ impl PolygonShape {
         }
         let aabb = Aabb::of_points(&vertices);
         let scale = (aabb.max - aabb.min).norm();
-        let area = signed_area(&vertices);
-        if !(area.abs() > 1e-12 * scale * scale) {
-            return invalid(format!("polygon has zero area (area {area})"));
-        }
-        if area < 0.0 {
-            vertices.reverse();
-        }
         let n = vertices.len();
         for i in 0..n {
             let (a, b) = (vertices[i], vertices[(i + 1) % n]);
@@ -95,6 +88,14 @@ impl PolygonShape {
                     return invalid(format!("polygon is self-intersecting: edges {i} and {j} cross"));
                 }
             }
+        }
+        // After the crossing test, so that a bow-tie is reported as such.
+        let area = signed_area(&vertices);
+        if !(area.abs() > 1e-12 * scale * scale) {
+            return invalid(format!("polygon has zero area (area {area})"));
+        }
+        if area < 0.0 {
+            vertices.reverse();
         }
         let pts: Vec<Point<f64>> = vertices.iter().map(|v| Point::new(v.re, v.im)).collect();
         let idx: Vec<[u32; 2]> = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();

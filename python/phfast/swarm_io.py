@@ -1,0 +1,182 @@
+"""Swarm scenario files (TOML), for ``phfast swarm``.
+
+Format (metres, seconds, degrees for headings; every key is checked, unknown
+keys are errors naming the key)::
+
+    name = "pop-ups"
+    speed = 15.0          # cruise speed (m/s), within [v_min, v_max]
+    v_min = 8.0
+    v_max = 25.0
+    kappa_max = 0.05      # 1/m, optional
+    d_safe = 2.0          # m to obstacles
+    d_sep = 5.0           # m between vehicles
+    sensor_range = 30.0   # m, for pop-up obstacles
+
+    [formation]           # either a formation ...
+    base = [0, 0]
+    target = [0, 400]
+    n = 10
+    spacing = 25.0        # m, line abreast; arrival_spacing optional
+
+    # [[vehicles]]        # ... or explicit vehicles
+    # start = { x = 0, y = 0, heading_deg = 90 }
+    # goal = { x = 0, y = 400, heading_deg = 90 }
+
+    [[obstacles]]         # known before take-off (as in single scenarios)
+    type = "circle"
+    center = [10, 120]
+    radius = 6
+
+    [[popups]]            # unknown until a sensor reaches them
+    type = "rectangle"
+    center = [-30, 250]
+    width = 10
+    height = 6
+
+    [[moving]]            # known trajectories: velocity or waypoints
+    shape = { type = "circle", center = [-80, 200], radius = 5 }
+    velocity = [8, 0]     # m/s; or waypoints = [[t, x, y], ...] of the centre
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ._core import Pose
+from .errors import InvalidInputError
+from .geometry import MovingObstacle
+from .scenario import ScenarioError, _Checker, _describe, _LINE_RE
+from .swarm import SwarmScenario, formation
+
+__all__ = ["load_swarm", "loads_swarm"]
+
+_TOP = ("name", "speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range",
+        "formation", "vehicles", "obstacles", "popups", "moving")
+_FORMATION = ("base", "target", "n", "spacing", "arrival_spacing")
+_VEHICLE = ("start", "goal")
+_MOVING = ("shape", "velocity", "waypoints")
+
+
+def _obstacles(c: _Checker, doc: Mapping[str, Any], key: str) -> tuple:
+    raw = doc.get(key, [])
+    if not isinstance(raw, list):
+        raise c.fail(key, f"must be an array of tables ([[{key}]]), got {_describe(raw)}")
+    return tuple(c.obstacle(o, f"{key}[{i}]") for i, o in enumerate(raw))
+
+
+def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScenario:
+    c = _Checker(source)
+    c.no_unknown(doc, _TOP, "", "the top level")
+    name = doc.get("name", default_name)
+    if not isinstance(name, str):
+        raise c.fail("name", f"must be a string, got {_describe(name)}")
+    nums = {k: c.number(doc, k, "", required=False) for k in ("speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range")}
+    if ("formation" in doc) == ("vehicles" in doc):
+        raise c.fail("formation", "give exactly one of [formation] or [[vehicles]]")
+    if "formation" in doc:
+        f = c.table(doc["formation"], "formation")
+        c.no_unknown(f, _FORMATION, "formation", "[formation]")
+        for k in ("base", "target"):
+            if k not in f:
+                raise c.fail(f"formation.{k}", "missing (an [x, y] pair is required)")
+        base, target = c.point(f["base"], "formation.base"), c.point(f["target"], "formation.target")
+        n = f.get("n")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise c.fail("formation.n", f"must be an integer >= 1, got {_describe(n)}")
+        spacing = c.number(f, "spacing", "formation")
+        arr = c.number(f, "arrival_spacing", "formation", required=False)
+        starts, goals = formation(base, target, n, spacing, arr)
+    else:
+        raw = doc["vehicles"]
+        if not isinstance(raw, list) or not raw:
+            raise c.fail("vehicles", f"must be a non-empty array of tables ([[vehicles]]), got {_describe(raw)}")
+        starts, goals = [], []
+        for i, v in enumerate(raw):
+            t = c.table(v, f"vehicles[{i}]")
+            c.no_unknown(t, _VEHICLE, f"vehicles[{i}]", "a vehicle")
+            sub = {k: t[k] for k in _VEHICLE if k in t}
+            starts.append(_pose(c, sub, "start", f"vehicles[{i}]"))
+            goals.append(_pose(c, sub, "goal", f"vehicles[{i}]"))
+    moving = []
+    raw_m = doc.get("moving", [])
+    if not isinstance(raw_m, list):
+        raise c.fail("moving", f"must be an array of tables ([[moving]]), got {_describe(raw_m)}")
+    for i, m in enumerate(raw_m):
+        key = f"moving[{i}]"
+        t = c.table(m, key)
+        c.no_unknown(t, _MOVING, key, "a moving obstacle")
+        if "shape" not in t:
+            raise c.fail(f"{key}.shape", "missing (an obstacle table)")
+        shape = c.obstacle(t["shape"], f"{key}.shape")
+        try:
+            if "velocity" in t:
+                moving.append(MovingObstacle(shape, velocity=c.point(t["velocity"], f"{key}.velocity")))
+            elif "waypoints" in t:
+                w = t["waypoints"]
+                if not isinstance(w, list) or not w:
+                    raise c.fail(f"{key}.waypoints", f"must be a list of [t, x, y], got {_describe(w)}")
+                wps = []
+                for j, row in enumerate(w):
+                    if not isinstance(row, list) or len(row) != 3:
+                        raise c.fail(f"{key}.waypoints[{j}]", f"must be [t, x, y], got {_describe(row)}")
+                    tt = c.as_number(row[0], f"{key}.waypoints[{j}][0]")
+                    xy = (c.as_number(row[1], f"{key}.waypoints[{j}][1]"), c.as_number(row[2], f"{key}.waypoints[{j}][2]"))
+                    wps.append((tt, xy))
+                moving.append(MovingObstacle(shape, waypoints=tuple(wps)))
+            else:
+                raise c.fail(key, "needs velocity = [vx, vy] or waypoints = [[t, x, y], ...]")
+        except ScenarioError:
+            raise
+        except (InvalidInputError, TypeError) as e:
+            raise c.fail(key, str(e)) from None
+    kwargs = {k: v for k, v in nums.items() if v is not None}
+    try:
+        return SwarmScenario(
+            tuple(starts), tuple(goals),
+            obstacles=_obstacles(c, doc, "obstacles"), popups=_obstacles(c, doc, "popups"),
+            moving=tuple(moving), name=name, **kwargs,
+        )
+    except ScenarioError:
+        raise
+    except (InvalidInputError, TypeError) as e:
+        raise c.fail(None, str(e)) from None
+
+
+def _pose(c: _Checker, t: Mapping[str, Any], name: str, prefix: str) -> Pose:
+    key = f"{prefix}.{name}"
+    if name not in t:
+        raise c.fail(key, "missing: a table with x, y and heading_deg")
+    p = c.table(t[name], key)
+    c.no_unknown(p, ("x", "y", "heading_deg"), key, "a pose")
+    return Pose.from_degrees(c.number(p, "x", key), c.number(p, "y", key), c.number(p, "heading_deg", key))
+
+
+def loads_swarm(text: str, source: str = "<string>", name: str = "swarm") -> SwarmScenario:
+    """A swarm scenario from TOML text."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        msg = str(e)
+        m = _LINE_RE.search(msg)
+        line, col = (int(m.group(1)), int(m.group(2))) if m else (None, None)
+        raise ScenarioError(source, f"invalid TOML: {msg}", line=line, column=col) from None
+    return _build(doc, source, name)
+
+
+def load_swarm(path: str | Path) -> SwarmScenario:
+    """A swarm scenario from a TOML file (format: the module docstring)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(str(path), "no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(str(path), "is a directory, not a scenario file") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(str(path), "is not UTF-8 text") from None
+    except OSError as e:
+        raise ScenarioError(str(path), f"cannot be read: {e.strerror}") from None
+    return loads_swarm(text, str(path), p.stem)
