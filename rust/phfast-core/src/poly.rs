@@ -269,42 +269,48 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
 /// used to refine.
 fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale: f64, depth: u32, found: &mut Roots) {
     let n = K - 1;
-    match variations(bb) {
-        0 => {}
-        1 => {
-            // Exactly one root in the open interval. An end value may be an
-            // exact zero (that root is reported by whoever owns that end);
-            // the sign just inside the end is that of the nearest non-zero
-            // coefficient.
-            let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
-            found.push(refine(qs, u0, u1, first < 0.0));
+    let var = variations(bb);
+    if var == 0 {
+        return;
+    }
+    // A near-zero end value makes the sign there unreliable (a root at or
+    // next to the end): split until the isolated root is away from it.
+    let tiny = 1e-12 * scale;
+    let end_near_zero = bb[0].abs() <= tiny || bb[n].abs() <= tiny;
+    let splittable = u1 - u0 > 1e-9 && depth < 60;
+    if var == 1 && (!end_near_zero || !splittable) {
+        // Exactly one root in the open interval; the sign just inside the
+        // left end is that of the first non-zero coefficient.
+        let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
+        found.push(refine(qs, u0, u1, first < 0.0));
+        return;
+    }
+    if !splittable {
+        // A cluster of roots narrower than the resolution: one at its middle
+        // if the polynomial is at round-off level there.
+        let m = 0.5 * (u0 + u1);
+        if eval(qs, m).abs() <= 1e-10 * scale {
+            found.push(m);
         }
-        _ if u1 - u0 <= 1e-12 || depth >= 60 => {
-            let m = 0.5 * (u0 + u1);
-            if eval(qs, m).abs() <= 1e-10 * scale {
-                found.push(m);
-            }
-        }
-        _ => {
-            // de Casteljau split at the middle.
-            let mut left = [0.0f64; K];
-            let mut right = [0.0f64; K];
-            let mut w = *bb;
-            for r in 0..K {
-                left[r] = w[0];
-                right[n - r] = w[n - r];
-                for i in 0..n - r {
-                    w[i] = 0.5 * (w[i] + w[i + 1]);
-                }
-            }
-            let m = 0.5 * (u0 + u1);
-            if left[n] == 0.0 {
-                found.push(m);
-            }
-            isolate(qs, &left, u0, m, scale, depth + 1, found);
-            isolate(qs, &right, m, u1, scale, depth + 1, found);
+        return;
+    }
+    // de Casteljau split at the middle.
+    let mut left = [0.0f64; K];
+    let mut right = [0.0f64; K];
+    let mut w = *bb;
+    for r in 0..K {
+        left[r] = w[0];
+        right[n - r] = w[n - r];
+        for i in 0..n - r {
+            w[i] = 0.5 * (w[i] + w[i + 1]);
         }
     }
+    let m = 0.5 * (u0 + u1);
+    if left[n] == 0.0 {
+        found.push(m);
+    }
+    isolate(qs, &left, u0, m, scale, depth + 1, found);
+    isolate(qs, &right, m, u1, scale, depth + 1, found);
 }
 
 /// The unique root of `p` in (a, b), where `p` rises through it (`rising`)
@@ -314,7 +320,10 @@ fn refine(p: &[f64], mut a: f64, mut b: f64, rising: bool) -> f64 {
     let fa = eval(p, a);
     let fb = eval(p, b);
     let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
-    if !(x > a && x < b) {
+    // A secant point hugging an end (one end value near zero) would let
+    // round-off steer Newton onto that end: start from the middle instead.
+    let margin = 1e-3 * (b - a);
+    if !(x > a + margin && x < b - margin) {
         x = 0.5 * (a + b);
     }
     for _ in 0..100 {
