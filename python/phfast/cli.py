@@ -337,10 +337,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     for i, s in enumerate(res.start_deg):
         for j, g in enumerate(res.goal_deg):
             row: dict[str, Any] = {"start_deg": float(s), "goal_deg": float(g), "case": str(res.case[i, j])}
-            for m in res.feasible:
-                row[f"feasible_{m}"] = bool(res.feasible[m][i, j])
-                row[f"energy_{m}"] = float(res.energy[m][i, j])
-                row[f"length_m_{m}"] = float(res.length[m][i, j])
+            for meth in res.feasible:
+                row[f"feasible_{meth}"] = bool(res.feasible[meth][i, j])
+                row[f"energy_{meth}"] = float(res.energy[meth][i, j])
+                row[f"length_m_{meth}"] = float(res.length[meth][i, j])
             pairs.append(row)
     write_csv(pairs, out / "sweep_pairs.csv")
     print(f"\n{n} pairs in {res.seconds:.1f} s; wrote {out / 'sweep_summary.csv'} and {out / 'sweep_pairs.csv'}")

@@ -25,13 +25,13 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from ._core import PHPath, PHQuintic, Pose
 from .geometry import Circle, Obstacle, Polygon, Rectangle
-from .planning import PlanResult, plan, plan_curvature, plan_waypoint
+from .planning import Method, PlanResult, plan, plan_curvature, plan_waypoint
 
 __all__ = [
     "Scenario",
@@ -67,7 +67,8 @@ class Scenario:
 
     def plan(self, method: str | None = None, **options: Any) -> PlanResult:
         opts = {**self.options, **options}
-        return plan(self.start, self.goal, self.obstacles, self.kappa_max, self.d_safe, method or self.method, **opts)
+        chosen = cast(Method, method or self.method)  # plan() checks the name at run time
+        return plan(self.start, self.goal, self.obstacles, self.kappa_max, self.d_safe, chosen, **opts)
 
 
 PAPER_OBSTACLE = Rectangle((15.5, 23.0), 8.0, 3.0)
@@ -88,7 +89,7 @@ def paper_scenario() -> Scenario:
 def placements() -> list[tuple[str, Scenario]]:
     """More placements and sizes of the obstacle around the paper's poses."""
     base = paper_scenario()
-    variants = {
+    variants: dict[str, Obstacle] = {
         "centred 8x3": PAPER_OBSTACLE,
         "centred 12x4": Rectangle((15.5, 23.0), 12.0, 4.0),
         "centred 4x2": Rectangle((15.5, 23.0), 4.0, 2.0),
@@ -209,8 +210,8 @@ def _plan_pair(sc: Scenario, sd: float, gd: float, methods: dict[str, dict[str, 
 
 def sweep(
     sc: Scenario,
-    start_deg: Sequence[float],
-    goal_deg: Sequence[float],
+    start_deg: Sequence[float] | np.ndarray,
+    goal_deg: Sequence[float] | np.ndarray,
     methods: dict[str, dict[str, Any]] | None = None,
     progress: Progress | None = None,
     workers: int = 2,
@@ -348,13 +349,17 @@ def run_paper(
     bands = [band_check(sw_q1, m) for m in sw_q1.feasible]
     (out / "band_check.md").write_text(markdown_table(bands))
     for name, sw in (("full", sw_full), ("q1", sw_q1)):
+        # Typed as Any so mypy does not match the ** keys against allow_pickle.
+        feasible_arrays: dict[str, Any] = {f"feasible_{m}": v for m, v in sw.feasible.items()}
+        energy_arrays: dict[str, Any] = {f"energy_{m}": v for m, v in sw.energy.items()}
+        length_arrays: dict[str, Any] = {f"length_{m}": v for m, v in sw.length.items()}
         np.savez_compressed(
             out / f"sweep_{name}.npz",
             start_deg=sw.start_deg,
             goal_deg=sw.goal_deg,
-            **{f"feasible_{m}": v for m, v in sw.feasible.items()},
-            **{f"energy_{m}": v for m, v in sw.energy.items()},
-            **{f"length_{m}": v for m, v in sw.length.items()},
+            **feasible_arrays,
+            **energy_arrays,
+            **length_arrays,
         )
 
     figures: list[str] = []

@@ -70,10 +70,10 @@ class Circle:
             raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
         return Circle(self.center, self.radius + d)
 
-    def distance_to(self, point: Sequence[float]) -> float:
+    def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
         return self._shape.distance_to_point(point)
 
-    def contains(self, point: Sequence[float]) -> bool:
+    def contains(self, point: Sequence[float] | np.ndarray) -> bool:
         return self.distance_to(point) == 0.0
 
     @property
@@ -94,10 +94,10 @@ class _PolygonalMixin:
         """Smallest circle enclosing the (rounded) polygon."""
         return self._shape.enclosing_circle()
 
-    def distance_to(self, point: Sequence[float]) -> float:
+    def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
         return self._shape.distance_to_point(point)
 
-    def contains(self, point: Sequence[float]) -> bool:
+    def contains(self, point: Sequence[float] | np.ndarray) -> bool:
         return self.distance_to(point) == 0.0
 
     @property
@@ -135,7 +135,9 @@ class Rectangle(_PolygonalMixin):
     @property
     def vertices(self) -> np.ndarray:
         """Corners, counter-clockwise, ``(4, 2)`` (m)."""
-        return self._shape.vertices
+        v = self._shape.vertices
+        assert v is not None  # a rectangle's core shape is a polygon
+        return v
 
     def inflated(self, d: float) -> Rectangle:
         return Rectangle(self.center, self.width, self.height, self.angle, self._rounding_plus(d))
@@ -166,8 +168,10 @@ class Polygon(_PolygonalMixin):
         if self.rounding < 0:
             raise InvalidInputError(f"rounding must be >= 0, got {self.rounding}")
         base = _core.Shape.polygon(np.array(pts, dtype=float).reshape(-1, 2))
+        base_vertices = base.vertices
+        assert base_vertices is not None  # a polygon shape always has vertices
         # Stored as the core keeps them: counter-clockwise, closing vertex dropped.
-        _set(self, "vertices", tuple((float(x), float(y)) for x, y in base.vertices))
+        _set(self, "vertices", tuple((float(x), float(y)) for x, y in base_vertices))
         _set(self, "_shape", base.inflated(self.rounding) if self.rounding else base)
 
     @property

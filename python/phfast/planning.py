@@ -268,7 +268,7 @@ def plan_curvature(
             )
             path = stages[1]
             return _result(path, obstacles, kappa_max, d_safe, "curvature", case, stages=stages, reason=reason)
-        e, branch, a, b, kap = best_clear_only
+        _energy, branch, a, b, kap = best_clear_only
         path = PHPath([PHQuintic.from_poses(start, goal, a, b, select=branch)])
         reason = f"the obstacle is cleared only with max curvature {kap:.4g} 1/m > kappa_max {kappa_max} 1/m"
         return _result(path, obstacles, kappa_max, d_safe, "curvature", case, stages=stages, reason=reason)
@@ -565,11 +565,11 @@ def _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, second
                 y = x.copy()
                 y[d] += s * steps[d]
                 cands.append(y)
-        cands = np.array(cands)
-        vals = value(cands)
+        cand_arr = np.array(cands)
+        vals = value(cand_arr)
         j = int(np.argmin(vals))
         if vals[j] < cur:
-            x, cur = cands[j], vals[j]
+            x, cur = cand_arr[j], vals[j]
         else:
             steps /= 2
     return (float(x[0]), float(x[1]), float(x[2]), np.exp(x[3:]))

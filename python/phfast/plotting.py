@@ -477,6 +477,7 @@ def fig_path_obstacle(target: Any, sc: Scenario, results: Mapping[str, Any]) -> 
     the safety circle."""
     fig, ax = _single(target, (6.5, 8.5))
     r = _res(results, "direct PH")
+    assert r.path is not None  # plan() always builds a path
     draw_obstacles(ax, sc.obstacles, sc.d_safe, safety_circle=True)
     L = _scene_arrow([r.path], sc.obstacles)
     draw_path(ax, r.path, path_label("PH quintic", result=r), color=METHOD_COLORS["direct PH"])
@@ -530,6 +531,7 @@ def fig_baseline_final(target: Any, sc: Scenario, results: Mapping[str, Any]) ->
     """Figure 13: the baseline's final path and its curvature profile."""
     fig, ax, axk = _map_and_profile(target)
     r = _res(results, "curvature (baseline)")
+    assert r.path is not None  # plan() always builds a path
     col = METHOD_COLORS["curvature (baseline)"]
     draw_obstacles(ax, sc.obstacles, sc.d_safe)
     L = _scene_arrow([r.path], sc.obstacles)
@@ -551,11 +553,14 @@ def fig_proposed(target: Any, sc: Scenario, results: Mapping[str, Any], label: s
     intermediate pose on the safety circle."""
     fig, ax = _single(target, (7, 8.8))
     r = _res(results, label)
+    assert r.path is not None  # plan() always builds a path
     draw_obstacles(ax, sc.obstacles, sc.d_safe, safety_circle=True)
     L = _scene_arrow([r.path], sc.obstacles)
     direct = results.get("direct PH")
     if direct is not None:
-        draw_path(ax, _res(results, "direct PH").path, "unmodified PH path", color="0.6", lw=1.0, ls="--")
+        direct_path = _res(results, "direct PH").path
+        assert direct_path is not None  # plan() always builds a path
+        draw_path(ax, direct_path, "unmodified PH path", color="0.6", lw=1.0, ls="--")
     draw_path(ax, r.path, path_label(label, result=r), color=METHOD_COLORS.get(label, "tab:orange"))
     draw_endpoints(ax, sc.start, sc.goal, L)
     _draw_waypoints(ax, r.waypoints, L)
@@ -571,6 +576,7 @@ def fig_curvature_constraint(target: Any, sc: Scenario, results: Mapping[str, An
     curvature profile against ``kappa_max``."""
     fig, ax, axk = _map_and_profile(target)
     r = _res(results, label)
+    assert r.path is not None  # plan() always builds a path
     col = METHOD_COLORS.get(label, "tab:blue")
     draw_obstacles(ax, sc.obstacles, sc.d_safe)
     L = _scene_arrow([r.path], sc.obstacles)
@@ -597,6 +603,7 @@ def fig_iterations(target: Any, sc: Scenario, results: Mapping[str, Any], label:
 
     fig, ax = _single(target, (8, 8.8))
     r = _res(results, label)
+    assert r.path is not None  # plan() always builds a path
     draw_obstacles(ax, sc.obstacles, sc.d_safe, safety_circle=True)
     stages = list(r.stages)
     L = _scene_arrow(stages or [r.path], sc.obstacles)
@@ -632,6 +639,7 @@ def fig_final(target: Any, sc: Scenario, results: Mapping[str, Any],
     rs = [(lab, _res(results, lab)) for lab in labels if lab in results]
     L = _scene_arrow([r.path for _, r in rs], sc.obstacles)
     for i, (lab, r) in enumerate(rs):
+        assert r.path is not None  # plan() always builds a path
         col = _color(lab, i)
         draw_corridor(ax, r.path, sc.d_safe, col, f"corridor ±{sc.d_safe:g} m ({lab})" if i == 0 else None)
         draw_path(ax, r.path, path_label(lab, result=r), color=col)
@@ -667,12 +675,13 @@ def _case_example(letter: str, chord: float = 10.0, radius: float = 1.6):
     h = intermediate_heading(start, goal)
     if h is None:
         return start, goal, None, circle
-    best = None
+    best: tuple[float, Pose] | None = None
     for side in (1.0, -1.0):
         w = Pose(side * radius * -math.sin(h), chord / 2 + side * radius * math.cos(h), h)
         p = PHPath([PHQuintic.from_poses(start, w), PHQuintic.from_poses(w, goal)])
         if best is None or p.bending_energy < best[0]:
             best = (p.bending_energy, w)
+    assert best is not None  # set by the first side
     return start, goal, best[1], circle
 
 
@@ -832,6 +841,7 @@ def fig_placements(target: Any, place_results: Mapping[str, Mapping[str, Any]],
                       ls="-" if r.feasible else "--")
         first = next((_res(rs, m) for m in rs if _res(rs, m).path is not None), None)
         if first is not None:
+            assert first.path is not None  # chosen for having one
             draw_endpoints(ax, first.path.start, first.path.end, L, label=False)
         _finish_map(ax, lab, legend=False)
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=7, frameon=False)

@@ -62,7 +62,7 @@ import re
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 from ._core import Pose
 from .errors import InvalidInputError
@@ -134,6 +134,16 @@ class _Checker:
                 known = ", ".join(allowed)
                 raise self.fail(_join(prefix, k), f"unknown key in {what}{extra}; known keys: {known}")
 
+    @overload
+    def number(
+        self, table: Mapping[str, Any], name: str, prefix: str, *, required: Literal[True] = True, default: float | None = None
+    ) -> float: ...
+    @overload
+    def number(self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float) -> float: ...
+    @overload
+    def number(
+        self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: None = None
+    ) -> float | None: ...
     def number(self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float | None = None) -> float | None:
         key = _join(prefix, name)
         if name not in table:
@@ -150,6 +160,10 @@ class _Checker:
             raise self.fail(key, f"must be finite, got {v}")
         return v
 
+    @overload
+    def choice(self, table: Mapping[str, Any], name: str, choices: tuple[str, ...], default: str) -> str: ...
+    @overload
+    def choice(self, table: Mapping[str, Any], name: str, choices: tuple[str, ...], default: None) -> str | None: ...
     def choice(self, table: Mapping[str, Any], name: str, choices: tuple[str, ...], default: str | None) -> str | None:
         if name not in table:
             return default

@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -37,7 +37,7 @@ from . import _core
 from ._core import PHPath, PHQuintic, Pose
 from .errors import InvalidInputError
 from .geometry import MovingObstacle, Obstacle, as_obstacle, moving_clearance
-from .planning import PlanResult, check_path, plan
+from .planning import Method, PlanResult, check_path, plan
 
 __all__ = [
     "SwarmScenario",
@@ -323,7 +323,8 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
         if bad:
             i = bad[0]
             return _infeasible(sc, results, repairs, f"vehicle {i} has no feasible path: {results[i].reason}")
-        eq = _equalise(sc, [r.path for r in results], known, repairs)
+        # Every result is feasible here, and a feasible result has a path.
+        eq = _equalise(sc, [cast(PHPath, r.path) for r in results], known, repairs)
         if isinstance(eq, str):
             return _infeasible(sc, results, repairs, eq)
         paths, speeds, arrival = eq
@@ -341,9 +342,9 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     for _round in range(3 * sc.n):
         if sc.n < 2 or seps.min() >= sc.d_sep:
             break
-        i, j = np.unravel_index(int(np.argmin(seps)), seps.shape)
+        pi, pj = np.unravel_index(int(np.argmin(seps)), seps.shape)
         fixed = False
-        for v in (int(max(i, j)), int(min(i, j))):
+        for v in (int(max(pi, pj)), int(min(pi, pj))):
             for ratio in (0.6, 1.6, 0.4, 2.5, 0.8, 1.25):
                 q = lengthen_to(paths[v], paths[v].length, known[v], sc.kappa_max, sc.d_safe, ratio=ratio)
                 if q is None:
@@ -352,7 +353,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
                 s2 = _replace_row(seps, v, trial, speeds)
                 if s2.min() > seps.min():
                     repairs.append(
-                        f"vehicles {i},{j}: separation {seps[i, j]:.4g} m < d_sep; vehicle {v} reshaped (ratio {ratio})"
+                        f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} reshaped (ratio {ratio})"
                     )
                     paths, seps, fixed = trial, s2, True
                     break
@@ -373,12 +374,12 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     ok = bool(sc.n < 2 or seps.min() >= sc.d_sep)
     reason = None if ok else f"minimum separation {seps.min():.4g} m < d_sep = {sc.d_sep} m could not be repaired"
     # Moving obstacles, at the final speeds (which may differ from cruise).
-    for v in vehicles:
+    for veh in vehicles:
         for k, m in enumerate(sc.moving):
-            mc = moving_clearance(v.path, v.speed, m)
+            mc = moving_clearance(veh.path, veh.speed, m)
             if mc.distance < sc.d_safe and ok:
                 ok, reason = False, (
-                    f"vehicle {v.index} comes within {mc.distance:.4g} m of moving obstacle {k} "
+                    f"vehicle {veh.index} comes within {mc.distance:.4g} m of moving obstacle {k} "
                     f"at t = {mc.time:.4g} s (d_safe = {sc.d_safe} m)"
                 )
     return SwarmPlan(sc, vehicles, arrival, seps, tuple(repairs), ok, reason)
@@ -580,7 +581,8 @@ def simulate(
     positions = np.stack([_sample_legs(legs[i], times) for i in range(sc.n)])
     arrival = np.array([legs[i][-1].t_end for i in range(sc.n)])
     for i in range(sc.n):
-        events.append(Event(float(arrival[i]), i, "arrived", "", tuple(map(float, positions[i, -1]))))
+        end = cast("tuple[float, float]", tuple(map(float, positions[i, -1])))
+        events.append(Event(float(arrival[i]), i, "arrived", "", end))
     events.sort(key=lambda e: (e.time, e.vehicle))
     if sc.n > 1:
         d = np.linalg.norm(positions[:, None, :, :] - positions[None, :, :, :], axis=-1)
@@ -644,7 +646,10 @@ def _replan(
     # The default planner first, then the other waypoint rules: each gives a
     # differently shaped path, which may keep the separation where another
     # does not.
-    for method, opts in (("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "paper"})):
+    attempts: tuple[tuple[Method, dict[str, Any]], ...] = (
+        ("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "paper"})
+    )
+    for method, opts in attempts:
         r = plan(here, goal, known, sc.kappa_max, sc.d_safe, method, **opts)
         if not r.feasible or r.path is None:
             last_reason = f"no feasible path from the current pose: {r.reason}"

@@ -41,7 +41,7 @@ keys are errors naming the key)::
 from __future__ import annotations
 
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -76,6 +76,8 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
     nums = {k: c.number(doc, k, "", required=False) for k in ("speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range")}
     if ("formation" in doc) == ("vehicles" in doc):
         raise c.fail("formation", "give exactly one of [formation] or [[vehicles]]")
+    starts: Sequence[Pose]
+    goals: Sequence[Pose]
     if "formation" in doc:
         f = c.table(doc["formation"], "formation")
         c.no_unknown(f, _FORMATION, "formation", "[formation]")
