@@ -320,19 +320,7 @@ def run_paper(
     for name, s in placements():
         rs = run_methods(s, {k: METHODS[k] for k in ("curvature (baseline)", "waypoint, tangent rule", "waypoint, search")})
         place_results[name] = rs
-        for label, (r, dt) in rs.items():
-            place_rows.append(
-                {
-                    "placement": name,
-                    "method": label,
-                    "feasible": r.feasible,
-                    "length_m": r.length,
-                    "bending_energy": r.bending_energy,
-                    "max_curvature": r.max_curvature,
-                    "min_clearance_m": r.min_clearance,
-                    "time_ms": dt * 1e3,
-                }
-            )
+        place_rows += [{"placement": name, **row} for row in method_table(rs)]
     write_csv(place_rows, out / "placements.csv")
     (out / "placements.md").write_text(markdown_table(place_rows))
 

@@ -266,6 +266,19 @@ class MovingObstacle:
         ts = o[:, 0]
         return (float(np.interp(time, ts, o[:, 1])), float(np.interp(time, ts, o[:, 2])))
 
+    def from_time(self, t0: float) -> MovingObstacle:
+        """The same motion seen from time ``t0`` (s) on: at time 0 the
+        obstacle is where this one is at ``t0``."""
+        t0 = _real(t0, "t0")
+        if self.velocity is not None:
+            return MovingObstacle(self.at(t0), velocity=self.velocity)
+        wps = self.waypoints or ()
+        later = tuple((t - t0, p) for t, p in wps if t > t0)
+        cx, cy = self.shape.center
+        dx, dy = self.position_offset(t0)
+        first = ((0.0, (cx + dx, cy + dy)),)
+        return MovingObstacle(self.shape, waypoints=first + later)
+
     def at(self, time: float) -> Obstacle:
         """The obstacle where it is at ``time`` (s)."""
         dx, dy = self.position_offset(_real(time, "time"))

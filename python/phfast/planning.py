@@ -439,25 +439,6 @@ def _chain_scores(
     return feasible, value, violation
 
 
-def _best_chain(
-    a: Pose,
-    b: Pose,
-    wps: np.ndarray,
-    kscale: np.ndarray,
-    obstacles: Sequence[Obstacle],
-    kappa_max: float | None,
-    d_safe: float,
-    objective: Objective,
-    second_obstacles: Sequence[Obstacle] | None = None,
-) -> tuple[int | None, np.ndarray]:
-    """Index of the best feasible candidate (or None) and the per-candidate
-    violation measure used to pick the least bad one."""
-    feasible, value, violation = _chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective, second_obstacles)
-    if not feasible.any():
-        return None, violation
-    return int(np.argmin(value)), violation
-
-
 def _insert_waypoint(
     a: Pose,
     b: Pose,
@@ -475,9 +456,10 @@ def _insert_waypoint(
     history: list[tuple[float, float, float, np.ndarray]] = []
     if rule == "search":
         wps, ks = _search_candidates(a, b, obstacle, d_safe)
-        j, _ = _best_chain(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle])
-        if j is None:
+        feasible, value, _ = _chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle])
+        if not feasible.any():
             return None, 1, history
+        j = int(np.argmin(value))
         best = (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j])
         best = _refine_waypoint(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle])
         return best, 1, [best]

@@ -109,10 +109,12 @@ def formation(
     """Start poses in a line abreast at ``base`` and final poses in a line
     abreast at ``target`` (both perpendicular to base -> target, ``spacing``
     metres apart), all headed from base to target."""
-    if n < 1:
-        raise InvalidInputError(f"n must be >= 1, got {n}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidInputError(f"n must be an integer >= 1, got {n!r}")
     bx, by = float(base[0]), float(base[1])
     tx, ty = float(target[0]), float(target[1])
+    if bx == tx and by == ty:
+        raise InvalidInputError(f"base and target coincide at {(bx, by)}: the heading is undefined")
     h = math.atan2(ty - by, tx - bx)
     nx, ny = -math.sin(h), math.cos(h)
     arr = spacing if arrival_spacing is None else arrival_spacing
@@ -300,6 +302,8 @@ def _plan_vehicle(sc: SwarmScenario, i: int, obstacles: list[Obstacle]) -> PlanR
 
 def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None = None) -> SwarmPlan:
     """Offline cooperative plan (see the module docstring)."""
+    if not isinstance(scenario, SwarmScenario):
+        raise TypeError(f"scenario must be a SwarmScenario, got {type(scenario).__name__}")
     sc = scenario
     repairs: list[str] = []
     known: list[list[Obstacle]] = [list(sc.obstacles) for _ in range(sc.n)]
@@ -530,11 +534,13 @@ def simulate(
     """Flies the plan with time step ``dt`` (s) for sensing and sampling;
     re-plans a vehicle when a pop-up obstacle enters its sensor range (see
     the module docstring)."""
+    if not isinstance(swarm, SwarmPlan):
+        raise TypeError(f"swarm must be a SwarmPlan (from plan_swarm), got {type(swarm).__name__}")
     sc = swarm.scenario
     if not swarm.feasible:
         raise InvalidInputError(f"cannot fly an infeasible plan: {swarm.reason}")
-    if not (dt > 0 and math.isfinite(dt)):
-        raise InvalidInputError(f"dt must be finite and > 0, got {dt}")
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (dt > 0 and math.isfinite(dt)):
+        raise InvalidInputError(f"dt must be finite and > 0, got {dt!r}")
     T = swarm.arrival_time
     legs = [[_Leg(v.path, v.speed, 0.0)] for v in swarm.vehicles]
     known = [list(sc.obstacles) for _ in range(sc.n)]
@@ -542,41 +548,50 @@ def simulate(
     events: list[Event] = []
     steps = int(math.ceil(T / dt))
     feasible, reason = True, None
-    for k in range(1, steps + 1):
-        t = min(k * dt, T)
+    # Event-driven sensing: the exact first point of each leg within the
+    # sensor range of each undetected pop-up (independent of dt), earliest
+    # first; a re-plan changes that vehicle's leg and its future detections.
+    now = 0.0
+    while True:
+        nxt: tuple[float, int, int] | None = None
         for i in range(sc.n):
-            if not undetected[i]:
-                continue
             leg = legs[i][-1]
-            s = float(leg.s_at(t))
-            p = leg.path.point_at_length(s)
-            for j in sorted(undetected[i]):
-                pop = sc.popups[j]
-                if pop.distance_to(p) > sc.sensor_range:
+            for j in undetected[i]:
+                fc = leg.path.first_contact(sc.popups[j], sc.sensor_range)
+                if fc is None:
                     continue
-                undetected[i].discard(j)
-                t_det = _detection_time(leg, pop, sc.sensor_range, t - dt, t)
-                s_det = float(leg.s_at(t_det))
-                pd = leg.path.point_at_length(s_det)
-                events.append(Event(t_det, i, "detected", f"pop-up obstacle {j}", (float(pd[0]), float(pd[1]))))
-                known[i].append(pop)
-                rest = leg.path.sub_path(s_det, leg.path.length) if s_det < leg.path.length * (1 - 1e-12) else None
-                if rest is None or _min_clear(rest, [pop]) >= sc.d_safe:
-                    continue  # the obstacle does not touch the remaining path
-                if not replan:
-                    feasible, reason = False, f"vehicle {i} meets pop-up obstacle {j} and re-planning is off"
-                    continue
-                new_leg, why = _replan(sc, swarm, legs, i, t_det, s_det, known[i])
-                if new_leg is None:
-                    events.append(Event(t_det, i, "replan-failed", why, (float(pd[0]), float(pd[1]))))
-                    feasible, reason = False, f"vehicle {i}: {why}"
-                    continue
-                # Cut the old leg at the switch and fly the new one from there.
-                legs[i][-1] = _Leg(leg.path.sub_path(0.0, s_det), leg.speed, leg.t0) if s_det > 0 else leg
-                legs[i].append(new_leg)
-                events.append(Event(t_det, i, "replanned", why, (float(pd[0]), float(pd[1]))))
-        if progress:
-            progress(k, steps)
+                t_det = max(leg.t0 + fc[2] / leg.speed, leg.t0)
+                if t_det >= now and (nxt is None or (t_det, i, j) < nxt):
+                    nxt = (t_det, i, j)
+        if nxt is None:
+            break
+        t_det, i, j = nxt
+        now = t_det
+        leg = legs[i][-1]
+        pop = sc.popups[j]
+        undetected[i].discard(j)
+        s_det = float(leg.s_at(t_det))
+        pd = leg.path.point_at_length(s_det)
+        at = (float(pd[0]), float(pd[1]))
+        events.append(Event(t_det, i, "detected", f"pop-up obstacle {j}", at))
+        known[i].append(pop)
+        rest = leg.path.sub_path(s_det, leg.path.length) if s_det < leg.path.length * (1 - 1e-12) else None
+        if rest is None or _min_clear(rest, [pop]) >= sc.d_safe:
+            continue  # the obstacle does not touch the remaining path
+        if not replan:
+            feasible, reason = False, f"vehicle {i} meets pop-up obstacle {j} and re-planning is off"
+            continue
+        new_leg, why = _replan(sc, swarm, legs, i, t_det, s_det, known[i])
+        if new_leg is None:
+            events.append(Event(t_det, i, "replan-failed", why, at))
+            feasible, reason = False, f"vehicle {i}: {why}"
+            continue
+        # Cut the old leg at the switch and fly the new one from there.
+        legs[i][-1] = _Leg(leg.path.sub_path(0.0, s_det), leg.speed, leg.t0) if s_det > 0 else leg
+        legs[i].append(new_leg)
+        events.append(Event(t_det, i, "replanned", why, at))
+    if progress:
+        progress(steps, steps)
     times = np.linspace(0.0, T, max(2, steps + 1))
     positions = np.stack([_sample_legs(legs[i], times) for i in range(sc.n)])
     arrival = np.array([legs[i][-1].t_end for i in range(sc.n)])
@@ -599,21 +614,11 @@ def simulate(
             for i in range(sc.n):
                 min_clear = min(min_clear, o.distance_to(positions[i, k]))
     feasible = bool(feasible)
+    if feasible and min_clear < sc.d_safe * (1 - 1e-9):
+        feasible, reason = False, f"clearance {min_clear:.4g} m < d_safe in flight"
     if feasible and sc.n > 1 and min_sep < sc.d_sep * (1 - 1e-9):
         feasible, reason = False, f"separation {min_sep:.4g} m < d_sep in flight"
     return Timeline(times, positions, legs, events, arrival, min_sep, min_clear, feasible, reason)
-
-
-def _detection_time(leg: _Leg, obstacle: Obstacle, sensor_range: float, t_lo: float, t_hi: float) -> float:
-    """Bisection for the time the obstacle enters the sensor range."""
-    t_lo = max(t_lo, leg.t0)
-    for _ in range(50):
-        mid = 0.5 * (t_lo + t_hi)
-        if obstacle.distance_to(leg.path.point_at_length(float(leg.s_at(mid)))) <= sensor_range:
-            t_hi = mid
-        else:
-            t_lo = mid
-    return t_hi
 
 
 def _sample_legs(legs: list[_Leg], times: np.ndarray) -> np.ndarray:
@@ -641,8 +646,7 @@ def _replan(
     if remaining <= 0:
         return None, "no time left to re-plan"
     target = leg.speed * remaining
-    tried_any = False
-    last_reason = "no feasible path from the current pose"
+    reasons: list[str] = []  # why each attempt failed, reported together
     # The default planner first, then the other waypoint rules: each gives a
     # differently shaped path, which may keep the separation where another
     # does not.
@@ -652,7 +656,7 @@ def _replan(
     for method, opts in attempts:
         r = plan(here, goal, known, sc.kappa_max, sc.d_safe, method, **opts)
         if not r.feasible or r.path is None:
-            last_reason = f"no feasible path from the current pose: {r.reason}"
+            reasons.append(f"no feasible path from the current pose ({opts.get('rule', method)}): {r.reason}")
             continue
         candidates: list[tuple[PHPath, float]] = []
         if r.path.length <= target:
@@ -664,16 +668,26 @@ def _replan(
         if sc.v_min <= v <= sc.v_max:
             candidates.append((r.path, v))
         if not candidates:
-            last_reason = f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds"
+            reasons.append(f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds")
             continue
-        tried_any = True
         for path, speed in candidates:
             new = _Leg(path, speed, t)
+            if not _moving_ok(sc, new):
+                reasons.append("a re-planned path meets a moving obstacle")
+                continue
             if _separation_ok(sc, legs, i, new, t):
                 return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s)"
-    if not tried_any:
-        return None, last_reason
-    return None, "every re-planned path comes closer than d_sep to another vehicle"
+            reasons.append("a re-planned path comes closer than d_sep to another vehicle")
+    return None, "; ".join(dict.fromkeys(reasons)) or "no feasible path from the current pose"
+
+
+def _moving_ok(sc: SwarmScenario, leg: _Leg) -> bool:
+    """The leg keeps d_safe from every moving obstacle, in time (the leg
+    starts at ``leg.t0``, so the obstacles are taken from that time on)."""
+    for m in sc.moving:
+        if moving_clearance(leg.path, leg.speed, m.from_time(leg.t0)).distance < sc.d_safe:
+            return False
+    return True
 
 
 def _separation_ok(sc: SwarmScenario, legs: list[list[_Leg]], i: int, new: _Leg, t: float) -> bool:
