@@ -48,8 +48,37 @@ def _set(obj: Any, name: str, value: Any) -> None:
     object.__setattr__(obj, name, value)
 
 
+def _inflation(d: float) -> float:
+    d = _real(d, "d")
+    if d < 0:
+        raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
+    return d
+
+
+class _ShapeBacked:
+    """Point queries shared by every obstacle, answered by its core shape."""
+
+    _shape: _core.Shape
+
+    def enclosing_circle(self) -> tuple[tuple[float, float], float]:
+        """Smallest circle enclosing the obstacle: ``((x, y), r_d)``."""
+        return self._shape.enclosing_circle()
+
+    def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
+        """Distance (m) from a point, 0 inside."""
+        return self._shape.distance_to_point(point)
+
+    def contains(self, point: Sequence[float] | np.ndarray) -> bool:
+        return self.distance_to(point) == 0.0
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` (m)."""
+        return self._shape.bounds
+
+
 @dataclass(frozen=True)
-class Circle:
+class Circle(_ShapeBacked):
     """A disk: ``center`` (x, y) and ``radius`` > 0 (m)."""
 
     center: tuple[float, float]
@@ -65,50 +94,19 @@ class Circle:
         return self.center, self.radius
 
     def inflated(self, d: float) -> Circle:
-        d = _real(d, "d")
-        if d < 0:
-            raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
-        return Circle(self.center, self.radius + d)
-
-    def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
-        return self._shape.distance_to_point(point)
-
-    def contains(self, point: Sequence[float] | np.ndarray) -> bool:
-        return self.distance_to(point) == 0.0
-
-    @property
-    def bounds(self) -> tuple[float, float, float, float]:
-        return self._shape.bounds
+        return Circle(self.center, self.radius + _inflation(d))
 
     def translated(self, dx: float, dy: float) -> Circle:
         return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
 
 
-class _PolygonalMixin:
+class _PolygonalMixin(_ShapeBacked):
     """Shared behaviour of Rectangle and Polygon (both hold ``rounding``)."""
 
-    _shape: _core.Shape
     rounding: float
 
-    def enclosing_circle(self) -> tuple[tuple[float, float], float]:
-        """Smallest circle enclosing the (rounded) polygon."""
-        return self._shape.enclosing_circle()
-
-    def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
-        return self._shape.distance_to_point(point)
-
-    def contains(self, point: Sequence[float] | np.ndarray) -> bool:
-        return self.distance_to(point) == 0.0
-
-    @property
-    def bounds(self) -> tuple[float, float, float, float]:
-        return self._shape.bounds
-
     def _rounding_plus(self, d: float) -> float:
-        d = _real(d, "d")
-        if d < 0:
-            raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
-        return self.rounding + d
+        return self.rounding + _inflation(d)
 
 
 @dataclass(frozen=True)

@@ -300,21 +300,20 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> Scenario:
     return Scenario(start, goal, obstacles, kappa_max, d_safe, name, method, options)
 
 
-def loads_scenario(text: str, source: str = "<string>", name: str = "scenario") -> Scenario:
-    """A scenario from TOML text; ``source`` names it in error messages,
-    ``name`` is used when the text has no ``name`` key."""
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The TOML document of ``text``; a syntax error becomes a ScenarioError
+    with the line and column."""
     try:
-        doc = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         msg = str(e)
         m = _LINE_RE.search(msg)
         line, col = (int(m.group(1)), int(m.group(2))) if m else (None, None)
         raise ScenarioError(source, f"invalid TOML: {msg}", line=line, column=col) from None
-    return _build(doc, source, name)
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """A scenario from a TOML file (format: see the module docstring)."""
+def read_text(path: str | Path) -> str:
+    """The UTF-8 text of a scenario file; unreadable files become ScenarioError."""
     p = Path(path)
     source = str(path)
     try:
@@ -326,8 +325,18 @@ def load_scenario(path: str | Path) -> Scenario:
     except OSError as e:
         raise ScenarioError(source, f"cannot read: {e.strerror or e}") from None
     try:
-        text = data.decode("utf-8")
+        return data.decode("utf-8")
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
         raise ScenarioError(source, f"not UTF-8 text (byte {e.start})", line=line) from None
-    return loads_scenario(text, source, p.stem or "scenario")
+
+
+def loads_scenario(text: str, source: str = "<string>", name: str = "scenario") -> Scenario:
+    """A scenario from TOML text; ``source`` names it in error messages,
+    ``name`` is used when the text has no ``name`` key."""
+    return _build(parse_toml(text, source), source, name)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """A scenario from a TOML file (format: see the module docstring)."""
+    return loads_scenario(read_text(path), str(path), Path(path).stem or "scenario")

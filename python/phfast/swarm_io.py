@@ -40,7 +40,6 @@ keys are errors naming the key)::
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -48,7 +47,7 @@ from typing import Any
 from ._core import Pose
 from .errors import InvalidInputError
 from .geometry import MovingObstacle
-from .scenario import ScenarioError, _Checker, _describe, _LINE_RE
+from .scenario import ScenarioError, _Checker, _describe, parse_toml, read_text
 from .swarm import SwarmScenario, formation
 
 __all__ = ["load_swarm", "loads_swarm"]
@@ -158,27 +157,9 @@ def _pose(c: _Checker, t: Mapping[str, Any], name: str, prefix: str) -> Pose:
 
 def loads_swarm(text: str, source: str = "<string>", name: str = "swarm") -> SwarmScenario:
     """A swarm scenario from TOML text."""
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        msg = str(e)
-        m = _LINE_RE.search(msg)
-        line, col = (int(m.group(1)), int(m.group(2))) if m else (None, None)
-        raise ScenarioError(source, f"invalid TOML: {msg}", line=line, column=col) from None
-    return _build(doc, source, name)
+    return _build(parse_toml(text, source), source, name)
 
 
 def load_swarm(path: str | Path) -> SwarmScenario:
     """A swarm scenario from a TOML file (format: the module docstring)."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(str(path), "no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(str(path), "is a directory, not a scenario file") from None
-    except UnicodeDecodeError:
-        raise ScenarioError(str(path), "is not UTF-8 text") from None
-    except OSError as e:
-        raise ScenarioError(str(path), f"cannot be read: {e.strerror}") from None
-    return loads_swarm(text, str(path), p.stem)
+    return loads_swarm(read_text(path), str(path), Path(path).stem or "swarm")

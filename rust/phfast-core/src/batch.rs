@@ -189,7 +189,17 @@ pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>)
     let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
     map_indexed(curves.len(), |i| {
         let cb = Aabb::of_points(&curves[i].control_points());
-        let mut order: Vec<(f64, usize)> = boxes.iter().enumerate().map(|(j, b)| (cb.distance(b), j)).collect();
+        let lbs: Vec<f64> = boxes.iter().map(|b| cb.distance(b)).collect();
+        // Only obstacles whose box is no farther than the exact clearance of
+        // the nearest box can hold the minimum: sort just those.
+        let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
+        let bound = match (nearest, cutoff) {
+            (Some(j), Some(c)) if lbs[j] > c => lbs[j],
+            (Some(j), _) => clearance::clearance(&curves[i], &shapes[j]).distance,
+            (None, _) => f64::INFINITY,
+        };
+        let mut order: Vec<(f64, usize)> =
+            lbs.iter().enumerate().filter(|(_, lb)| **lb <= bound).map(|(j, lb)| (*lb, j)).collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
             if lb > c {

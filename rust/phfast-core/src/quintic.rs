@@ -213,6 +213,28 @@ impl PlanarPH {
         param_at_length_from(&d, self.length(), s)
     }
 
+    /// Parameters at the arc lengths `ss` (ascending, m): one shared set of
+    /// polynomials and warm-started Newton (for arc-length sampling).
+    pub fn params_at_lengths(&self, ss: &[f64]) -> Vec<f64> {
+        let d = self.derived().d;
+        let total = self.length();
+        let mut prev: Option<(f64, f64)> = None; // (s, t) of the previous point
+        ss.iter()
+            .map(|&s| {
+                let guess = match prev {
+                    Some((s0, t0)) => {
+                        let sp = poly::eval(&d, t0);
+                        if sp > 0.0 { t0 + (s - s0) / sp } else { s / total }
+                    }
+                    None => s / total,
+                };
+                let t = param_at_length_guess(&d, total, s, guess);
+                prev = Some((s, t));
+                t
+            })
+            .collect()
+    }
+
     /// Exact maximum of |kappa| and a parameter where it is attained. For a
     /// singular curve that is not straight the curvature is unbounded near
     /// its stationary point: `+inf` (at the parameter of least speed).
@@ -411,6 +433,11 @@ fn arc_length_from(d: &[f64; 5], t: f64) -> f64 {
 }
 
 fn param_at_length_from(d: &[f64; 5], total: f64, s: f64) -> f64 {
+    param_at_length_guess(d, total, s, s / total)
+}
+
+/// Safeguarded Newton for `s(t) = s` from the starting point `guess`.
+fn param_at_length_guess(d: &[f64; 5], total: f64, s: f64, guess: f64) -> f64 {
     if s <= 0.0 {
         return 0.0;
     }
@@ -418,9 +445,12 @@ fn param_at_length_from(d: &[f64; 5], total: f64, s: f64) -> f64 {
         return 1.0;
     }
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    let mut t = s / total;
+    let mut t = if guess > 0.0 && guess < 1.0 { guess } else { s / total };
     for _ in 0..100 {
         let f = arc_length_from(d, t) - s;
+        if f == 0.0 {
+            return t;
+        }
         if f > 0.0 {
             hi = t;
         } else {
@@ -428,7 +458,8 @@ fn param_at_length_from(d: &[f64; 5], total: f64, s: f64) -> f64 {
         }
         let sp = poly::eval(d, t);
         let newton = if sp > 0.0 { t - f / sp } else { f64::NAN };
-        let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        // Closed bracket: a converged Newton step may land on its end.
+        let next = if newton >= lo && newton <= hi { newton } else { 0.5 * (lo + hi) };
         if (next - t).abs() <= 4.0 * f64::EPSILON || hi - lo <= 4.0 * f64::EPSILON {
             return next;
         }

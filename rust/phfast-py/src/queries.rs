@@ -46,6 +46,13 @@ fn tolerance(tol: Option<f64>, scale: f64, name: &str) -> PyResult<f64> {
     }
 }
 
+fn cutoff_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+    match convert::opt_real(obj, "cutoff")? {
+        Some(c) if c < 0.0 => Err(invalid_input(format!("cutoff must be >= 0, got {c}"))),
+        c => Ok(c),
+    }
+}
+
 fn path_scale(p: &Path) -> f64 {
     p.length() + p.segments()[0].p0.norm()
 }
@@ -61,14 +68,9 @@ pub fn clearance_matrix<'py>(
     obstacles: &Bound<'py, PyAny>,
     cutoff: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let cutoff = convert::opt_real(cutoff, "cutoff")?;
+    let cutoff = cutoff_arg(cutoff)?;
     let cs = self::curves(curves, "curves")?;
     let ss = shapes::extract_list(obstacles, "obstacles")?;
-    if let Some(c) = cutoff {
-        if !(c >= 0.0) {
-            return Err(invalid_input(format!("cutoff must be >= 0, got {c}")));
-        }
-    }
     let (n, k) = (cs.len(), ss.len());
     let d: Vec<f64> = py.detach(|| guarded(|| batch::clearance_matrix(&cs, &ss, cutoff).iter().map(|c| c.distance).collect()))?;
     PyArray1::from_vec(py, d).reshape([n, k])
@@ -88,14 +90,9 @@ pub fn min_clearance<'py>(
     obstacles: &Bound<'py, PyAny>,
     cutoff: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>)> {
-    let cutoff = convert::opt_real(cutoff, "cutoff")?;
+    let cutoff = cutoff_arg(cutoff)?;
     let cs = self::curves(curves, "curves")?;
     let ss = shapes::extract_list(obstacles, "obstacles")?;
-    if let Some(c) = cutoff {
-        if !(c >= 0.0) {
-            return Err(invalid_input(format!("cutoff must be >= 0, got {c}")));
-        }
-    }
     let r = py.detach(|| guarded(|| batch::min_clearance(&cs, &ss, cutoff)))?;
     let d = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(_, c)| c.distance).unwrap_or(f64::INFINITY)));
     let i = PyArray1::from_iter(py, r.iter().map(|x| x.map(|(j, _)| j as i64).unwrap_or(-1)));

@@ -319,7 +319,8 @@ impl PyQuintic {
             "param" => (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
             "arc" => {
                 let len = self.curve.length();
-                (0..n).map(|i| self.curve.param_at_length(len * i as f64 / (n - 1) as f64)).collect()
+                let ss: Vec<f64> = (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect();
+                self.curve.params_at_lengths(&ss)
             }
             other => return Err(invalid_input(format!("uniform must be 'arc' or 'param', got {other:?}"))),
         };
