@@ -28,14 +28,16 @@ def best_of(fn, k: int = 5) -> float:
     return min(ts)
 
 
-def swarm_10_20() -> phfast.SwarmScenario:
+def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
+    """10 UAVs in line abreast (25 m apart) over 400 m, 20 random circular
+    obstacles (radius 2-5 m, 20 m apart) in a 400 m x 280 m field."""
     starts, goals = phfast.formation((0, 0), (0, 400), 10, 25.0)
-    rng = np.random.default_rng(1)
-    obs = []
+    rng = np.random.default_rng(seed)
+    obs: list[phfast.Circle] = []
     while len(obs) < 20:
-        c = (float(rng.uniform(-150, 150)), float(rng.uniform(60, 340)))
-        r = float(rng.uniform(3, 7))
-        if all(math.hypot(c[0] - o.center[0], c[1] - o.center[1]) > r + o.radius + 12 for o in obs):
+        c = (float(rng.uniform(-200, 200)), float(rng.uniform(60, 340)))
+        r = float(rng.uniform(2, 5))
+        if all(math.hypot(c[0] - o.center[0], c[1] - o.center[1]) > r + o.radius + 20 for o in obs):
             obs.append(phfast.Circle(c, r))
     return phfast.SwarmScenario(starts, goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=tuple(obs))
 
@@ -58,10 +60,18 @@ def main() -> None:
         ex.sweep(sc, h, h)
         t_full = time.perf_counter() - t0
         rows.append((f"heading sweep {len(h)}x{len(h)}, both methods", t_full, 60.0 if step == 5.0 else math.nan))
-    sw = swarm_10_20()
-    plan = phfast.plan_swarm(sw)
-    t_sw = best_of(lambda: phfast.plan_swarm(sw), 3)
-    rows.append((f"offline plan, 10 UAVs x 20 obstacles (feasible={plan.feasible})", t_sw, 0.1))
+    times, feasible, first_ok = [], 0, None
+    for seed in range(1, 9):
+        sw_s = swarm_10_20(seed)
+        t_s = best_of(lambda: phfast.plan_swarm(sw_s), 3)
+        ok = phfast.plan_swarm(sw_s).feasible
+        times.append(t_s)
+        feasible += ok
+        if ok and first_ok is None:
+            first_ok = sw_s
+    rows.append((f"offline plan, 10 UAVs x 20 obstacles, median of 8 random fields ({feasible}/8 feasible)", float(np.median(times)), 0.1))
+    rows.append(("  same, slowest of the 8 fields", float(np.max(times)), 0.1))
+    sw = first_ok or swarm_10_20(4)
     starts, goals = phfast.formation((0, 0), (0, 500), 100, 12.0)
     paths = [phfast.PHPath.through_poses([s, (g.x + 30 * math.sin(i), g.y, g.heading)]) for i, (s, g) in enumerate(zip(starts, goals))]
     speeds = np.full(100, 15.0)

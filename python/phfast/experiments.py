@@ -188,7 +188,7 @@ class SweepResult:
 
 
 SWEEP_METHODS: dict[str, dict[str, Any]] = {
-    "curvature": {"method": "curvature", "grid": 16, "refine": False},
+    "curvature": {"method": "curvature", "grid": 12, "refine": False},
     "waypoint": {"method": "waypoint"},
 }
 

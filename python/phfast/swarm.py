@@ -343,22 +343,17 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
             break
     # No inter-collision: certified pairwise separations, repaired pairwise.
     seps = _separations(paths, speeds)
-    for _round in range(3 * sc.n):
+    for _round in range(2 * sc.n):
         if sc.n < 2 or seps.min() >= sc.d_sep:
             break
         pi, pj = np.unravel_index(int(np.argmin(seps)), seps.shape)
         fixed = False
         for v in (int(max(pi, pj)), int(min(pi, pj))):
-            for ratio in (0.6, 1.6, 0.4, 2.5, 0.8, 1.25):
-                q = lengthen_to(paths[v], paths[v].length, known[v], sc.kappa_max, sc.d_safe, ratio=ratio)
-                if q is None:
-                    continue
+            for how, q in _reshapes(sc, v, paths[v], known[v], replan=_round < 3):
                 trial = paths[:v] + [q] + paths[v + 1 :]
                 s2 = _replace_row(seps, v, trial, speeds)
                 if s2.min() > seps.min():
-                    repairs.append(
-                        f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} reshaped (ratio {ratio})"
-                    )
+                    repairs.append(f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} {how}")
                     paths, seps, fixed = trial, s2, True
                     break
             if fixed:
@@ -427,6 +422,23 @@ def _separations(paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray
     if len(paths) < 2:
         return np.full((len(paths), len(paths)), np.inf)
     return _core.separation_matrix(list(paths), np.asarray(speeds, float))
+
+
+def _reshapes(sc: SwarmScenario, v: int, path: PHPath, known: list[Obstacle], replan: bool = True):
+    """Alternative paths of the same length for vehicle ``v``, lazily: the
+    same path with other tangent-magnitude ratios, then (if ``replan``)
+    paths re-planned with the other waypoint rules, lengthened to the same
+    length."""
+    for ratio in (0.6, 1.6, 0.4, 2.5, 0.8, 1.25):
+        q = lengthen_to(path, path.length, known, sc.kappa_max, sc.d_safe, ratio=ratio)
+        if q is not None:
+            yield f"reshaped (ratio {ratio})", q
+    for rule in ("search", "paper", "tangent") if replan else ():
+        r = plan(sc.starts[v], sc.goals[v], known, sc.kappa_max, sc.d_safe, "waypoint", rule=rule)
+        if r.feasible and r.path is not None and r.path.length <= path.length:
+            q = lengthen_to(r.path, path.length, known, sc.kappa_max, sc.d_safe)
+            if q is not None:
+                yield f"re-planned ({rule} rule)", q
 
 
 def _replace_row(seps: np.ndarray, v: int, paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray:

@@ -181,10 +181,10 @@ pub fn clearance_matrix(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f6
 /// obstacles). Obstacles are visited in order of their bounding-box
 /// distance and the search stops once that bound exceeds the best found.
 ///
-/// With `cutoff`, a curve whose bounding box is farther than `cutoff` from
-/// every obstacle's is not computed exactly: its distance is reported as
-/// that box distance, a lower bound (> cutoff). Feasibility tests against a
-/// safety distance only need `cutoff = d_safe`.
+/// With `cutoff`, distances above `cutoff` may be reported as lower bounds
+/// (box distances, or the distance between the convex hulls of the curve's
+/// control points and of the obstacle), which skips the root solves:
+/// feasibility tests against a safety distance only need `cutoff = d_safe`.
 pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Option<(usize, Clearance)>> {
     let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
     map_indexed(curves.len(), |i| {
@@ -195,7 +195,8 @@ pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>)
         let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
         let bound = match (nearest, cutoff) {
             (Some(j), Some(c)) if lbs[j] > c => lbs[j],
-            (Some(j), _) => clearance::clearance(&curves[i], &shapes[j]).distance,
+            (Some(j), Some(c)) => clearance::clearance_up_to(&curves[i], &shapes[j], c).distance,
+            (Some(j), None) => clearance::clearance(&curves[i], &shapes[j]).distance,
             (None, _) => f64::INFINITY,
         };
         let mut order: Vec<(f64, usize)> =
@@ -214,7 +215,10 @@ pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>)
                     break;
                 }
             }
-            let c = clearance::clearance(&curves[i], &shapes[j]);
+            let c = match cutoff {
+                Some(cut) => clearance::clearance_up_to(&curves[i], &shapes[j], cut),
+                None => clearance::clearance(&curves[i], &shapes[j]),
+            };
             let better = match &best {
                 None => true,
                 Some((bj, b)) => c.distance < b.distance || (c.distance == b.distance && j < *bj),

@@ -120,6 +120,85 @@ fn edge_param(p: C, a: C, e: C) -> f64 {
     ((p - a).conj() * e).re / e.norm_sqr()
 }
 
+/// Convex hull (counter-clockwise, monotone chain) of a few points.
+pub fn convex_hull(pts: &[C]) -> Vec<C> {
+    let mut p: Vec<C> = pts.to_vec();
+    p.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let mut h: Vec<C> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = h.len();
+        let iter: Box<dyn Iterator<Item = &C>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for &q in iter {
+            while h.len() >= start + 2 && cross(h[h.len() - 1] - h[h.len() - 2], q - h[h.len() - 2]) <= 0.0 {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+    }
+    h
+}
+
+fn inside_convex(hull: &[C], p: C) -> bool {
+    let n = hull.len();
+    n >= 3 && (0..n).all(|i| cross(hull[(i + 1) % n] - hull[i], p - hull[i]) >= 0.0)
+}
+
+/// Distance between two convex polygons (0 when they overlap), each given
+/// by its hull vertices counter-clockwise (a point or a segment allowed).
+pub fn convex_distance(a: &[C], b: &[C]) -> f64 {
+    if a.iter().any(|&p| inside_convex(b, p)) || b.iter().any(|&p| inside_convex(a, p)) {
+        return 0.0;
+    }
+    let edges = |h: &[C]| -> Vec<(C, C)> {
+        let n = h.len();
+        if n == 1 {
+            vec![(h[0], h[0])]
+        } else {
+            (0..n).map(|i| (h[i], h[(i + 1) % n])).collect()
+        }
+    };
+    let (ea, eb) = (edges(a), edges(b));
+    let mut best = f64::INFINITY;
+    for &(p, q) in &ea {
+        for &(r, t) in &eb {
+            if crate::geometry::segments_intersect(p, q, r, t) {
+                return 0.0;
+            }
+            best = best
+                .min(crate::geometry::point_segment(p, r, t).0)
+                .min(crate::geometry::point_segment(q, r, t).0)
+                .min(crate::geometry::point_segment(r, p, q).0)
+                .min(crate::geometry::point_segment(t, p, q).0);
+        }
+    }
+    best
+}
+
+/// A cheap lower bound on the clearance: the curve lies in the convex hull
+/// of its control points and the obstacle in its own hull.
+pub fn clearance_lower_bound(curve: &PlanarPH, shape: &Shape) -> f64 {
+    let hull = convex_hull(&curve.control_points());
+    match shape {
+        Shape::Circle { center, radius } => (convex_distance(&hull, &[*center]) - radius).max(0.0),
+        Shape::Polygon { polygon, rounding } => (convex_distance(&hull, polygon.hull()) - rounding).max(0.0),
+    }
+}
+
+/// The clearance, exact where it is at most `cutoff`; above it possibly
+/// only a lower bound (> cutoff), found without the root solves.
+pub fn clearance_up_to(curve: &PlanarPH, shape: &Shape, cutoff: f64) -> Clearance {
+    let lb = clearance_lower_bound(curve, shape);
+    if lb > cutoff {
+        return Clearance { distance: lb, t: 0.0, point: curve.point(0.0), intersects: false };
+    }
+    clearance(curve, shape)
+}
+
 /// Clearance of `curve` from `shape`.
 pub fn clearance(curve: &PlanarPH, shape: &Shape) -> Clearance {
     let cp = CurvePolys::new(curve);
@@ -343,6 +422,24 @@ mod tests {
         let s = Shape::rectangle(C::new(5.0, 2.5), 1.0, 1.0, 0.0).unwrap();
         if let Shape::Polygon { polygon, .. } = &s {
             assert!(polygon.boundary_distance(hit.point) < 1e-9);
+        }
+    }
+
+    #[test]
+    fn lower_bound_never_exceeds_the_clearance() {
+        let c = curve();
+        for (x, y) in [(5.0, 8.0), (5.0, -3.0), (12.0, 1.0), (0.0, 5.0), (5.0, 2.5), (30.0, 30.0)] {
+            for s in [Shape::rectangle(C::new(x, y), 2.0, 1.0, 0.3).unwrap(), Shape::circle(C::new(x, y), 1.0).unwrap()] {
+                let lb = clearance_lower_bound(&c, &s);
+                let exact = clearance(&c, &s).distance;
+                assert!(lb <= exact + 1e-12, "{lb} > {exact}");
+                let up = clearance_up_to(&c, &s, 0.5);
+                if exact <= 0.5 {
+                    assert_eq!(up.distance, exact);
+                } else {
+                    assert!(up.distance > 0.5 && up.distance <= exact + 1e-12);
+                }
+            }
         }
     }
 

@@ -50,6 +50,8 @@ impl Aabb {
 #[derive(Debug, Clone)]
 pub struct PolygonShape {
     vertices: Vec<C>,
+    /// Convex hull of the vertices (counter-clockwise), for lower bounds.
+    hull: Vec<C>,
     aabb: Aabb,
     boundary: Arc<Polyline>,
 }
@@ -100,7 +102,8 @@ impl PolygonShape {
         let pts: Vec<Point<f64>> = vertices.iter().map(|v| Point::new(v.re, v.im)).collect();
         let idx: Vec<[u32; 2]> = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
         let boundary = Arc::new(Polyline::new(pts, Some(idx)));
-        Ok(PolygonShape { vertices, aabb, boundary })
+        let hull = crate::clearance::convex_hull(&vertices);
+        Ok(PolygonShape { vertices, hull, aabb, boundary })
     }
 
     pub fn vertices(&self) -> &[C] {
@@ -115,10 +118,15 @@ impl PolygonShape {
         let pts: Vec<Point<f64>> = vertices.iter().map(|v| Point::new(v.re, v.im)).collect();
         let idx: Vec<[u32; 2]> = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
         let aabb = Aabb { min: self.aabb.min + delta, max: self.aabb.max + delta };
-        PolygonShape { vertices, aabb, boundary: Arc::new(Polyline::new(pts, Some(idx))) }
+        let hull = self.hull.iter().map(|v| v + delta).collect();
+        PolygonShape { vertices, hull, aabb, boundary: Arc::new(Polyline::new(pts, Some(idx))) }
     }
     pub fn aabb(&self) -> Aabb {
         self.aabb
+    }
+    /// Convex hull of the vertices, counter-clockwise.
+    pub fn hull(&self) -> &[C] {
+        &self.hull
     }
     /// Edges `(a, b)`, counter-clockwise.
     pub fn edges(&self) -> impl Iterator<Item = (C, C)> + '_ {
