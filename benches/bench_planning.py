@@ -77,7 +77,7 @@ def main() -> None:
     speeds = np.full(100, 15.0)
     t_sep = best_of(lambda: phfast.separation_matrix(paths, speeds), 3)
     rows.append(("pairwise separation check, 100 UAVs (4950 certified pairs)", t_sep, 1.0))
-    pops = (phfast.Circle((30, 120), 5), phfast.Circle((-40, 220), 6), phfast.Circle((10, 300), 5))
+    pops = (phfast.Circle((12.5, 150), 4), phfast.Circle((-37.5, 230), 4), phfast.Circle((62.5, 300), 4))
     sw3 = phfast.SwarmScenario(sw.starts, sw.goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=sw.obstacles, popups=pops, sensor_range=30)
     p3 = phfast.plan_swarm(sw3)
     if p3.feasible:
