@@ -597,7 +597,7 @@ def plan_waypoint(
     iterations = 0
     stages: list[PHPath] = []
     limit = max_waypoints if max_waypoints is not None else max(1, 2 * len(obstacles))
-    handled: set[tuple[int, int]] = set()
+    handled: set[tuple[Any, ...]] = set()
     while True:
         path = _join(poses, kscales)
         stages.append(path)
@@ -612,7 +612,28 @@ def plan_waypoint(
             iterations += it
             path = _join(poses, kscales)
             stages.append(path)
-            break
+            if check_path(path, obstacles, kappa_max, d_safe)[0] or not obstacles:
+                break
+            # Still too curved (e.g. a turn-around at the goal): a searched
+            # waypoint around the nearest obstacle gives the shape freedom a
+            # single quintic lacks; its segment is the most curved one.
+            seg = int(np.argmax([q.max_curvature for q in path.segments]))
+            obs_index = int(path.min_clearance(list(obstacles))[1])
+            if (seg, obs_index, "kappa") in handled:
+                break
+            handled.add((seg, obs_index, "kappa"))
+            a, b = poses[seg], poses[seg + 1]
+            wp, it, _ = _insert_waypoint(
+                a, b, obstacles[obs_index], obstacles, kappa_max, d_safe, "search", mode, objective, max_iterations
+            )
+            iterations += it
+            if wp is None:
+                break
+            w = Pose(wp[0], wp[1], wp[2])
+            poses.insert(seg + 1, w)
+            kscales[seg : seg + 1] = [(wp[3][0], wp[3][1]), (wp[3][2], wp[3][3])]
+            waypoints.append(w)
+            continue
         seg, obs_index = hit
         if (seg, obs_index) in handled:
             break
