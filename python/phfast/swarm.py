@@ -343,20 +343,29 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
             break
     # No inter-collision: certified pairwise separations, repaired pairwise.
     seps = _separations(paths, speeds)
-    for _round in range(2 * sc.n):
+    for _round in range(sc.n):
         if sc.n < 2 or seps.min() >= sc.d_sep:
             break
         pi, pj = np.unravel_index(int(np.argmin(seps)), seps.shape)
         fixed = False
         for v in (int(max(pi, pj)), int(min(pi, pj))):
-            for how, q in _reshapes(sc, v, paths[v], known[v], replan=_round < 3):
+            other = int(pj) if v == int(pi) else int(pi)
+            avoid = _avoidance_obstacle(sc, paths, speeds, v, other)
+            # Take the first alternative that separates the pair without
+            # making any other pair worse; else the best improvement seen.
+            best_alt: tuple[float, str, list[PHPath], np.ndarray] | None = None
+            for how, q in _reshapes(sc, v, paths[v], known[v], replan=_round < 3, avoid=avoid):
                 trial = paths[:v] + [q] + paths[v + 1 :]
                 s2 = _replace_row(seps, v, trial, speeds)
-                if s2.min() > seps.min():
-                    repairs.append(f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} {how}")
-                    paths, seps, fixed = trial, s2, True
+                if s2[pi, pj] >= sc.d_sep and s2.min() >= min(seps.min(), sc.d_sep):
+                    best_alt = (math.inf, how, trial, s2)
                     break
-            if fixed:
+                if s2.min() > seps.min() and (best_alt is None or s2.min() > best_alt[0]):
+                    best_alt = (float(s2.min()), how, trial, s2)
+            if best_alt is not None:
+                _, how, paths, s2 = best_alt
+                repairs.append(f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} {how}")
+                seps, fixed = s2, True
                 break
         if not fixed:
             break
@@ -424,21 +433,37 @@ def _separations(paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray
     return _core.separation_matrix(list(paths), np.asarray(speeds, float))
 
 
-def _reshapes(sc: SwarmScenario, v: int, path: PHPath, known: list[Obstacle], replan: bool = True):
+def _avoidance_obstacle(sc: SwarmScenario, paths: Sequence[PHPath], speeds: Sequence[float], v: int, other: int) -> Obstacle:
+    """A static stand-in for vehicle ``other`` as vehicle ``v`` sees it: a
+    disk of radius d_sep around where ``other`` is at their closest
+    approach (the moving-obstacle treatment, applied to a neighbour)."""
+    sep = _core.timed_separation(paths[v], speeds[v], paths[other], speeds[other])
+    from .geometry import Circle
+
+    return Circle(sep.point_b, max(sc.d_sep, 1e-6))
+
+
+def _reshapes(
+    sc: SwarmScenario, v: int, path: PHPath, known: list[Obstacle], replan: bool = True, avoid: Obstacle | None = None
+):
     """Alternative paths of the same length for vehicle ``v``, lazily: the
     same path with other tangent-magnitude ratios, then (if ``replan``)
-    paths re-planned with the other waypoint rules, lengthened to the same
-    length."""
+    paths re-planned with the other waypoint rules, and around ``avoid`` (a
+    stand-in for the conflicting neighbour), lengthened to the same length."""
     for ratio in (0.6, 1.6, 0.4, 2.5, 0.8, 1.25):
         q = lengthen_to(path, path.length, known, sc.kappa_max, sc.d_safe, ratio=ratio)
         if q is not None:
             yield f"reshaped (ratio {ratio})", q
-    for rule in ("search", "paper", "tangent") if replan else ():
-        r = plan(sc.starts[v], sc.goals[v], known, sc.kappa_max, sc.d_safe, "waypoint", rule=rule)
+    attempts = [(rule, known) for rule in ("search", "paper", "tangent")]
+    if avoid is not None:
+        attempts = [("auto", known + [avoid]), ("search", known + [avoid])] + attempts
+    for rule, obs in attempts if replan else ():
+        r = plan(sc.starts[v], sc.goals[v], obs, sc.kappa_max, sc.d_safe, "waypoint", rule=rule)
         if r.feasible and r.path is not None and r.path.length <= path.length:
             q = lengthen_to(r.path, path.length, known, sc.kappa_max, sc.d_safe)
             if q is not None:
-                yield f"re-planned ({rule} rule)", q
+                what = "re-planned around the neighbour" if obs is not known else f"re-planned ({rule} rule)"
+                yield what, q
 
 
 def _replace_row(seps: np.ndarray, v: int, paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray:
