@@ -110,7 +110,8 @@ class PlanResult:
 # ----------------------------------------------------------------------------
 
 
-def _min_clearance(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
+def min_path_clearance(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
+    """Smallest clearance (m) of ``path`` over ``obstacles`` (inf for none)."""
     if not obstacles:
         return math.inf
     return path.min_clearance(list(obstacles))[0]
@@ -121,7 +122,7 @@ def check_path(
 ) -> tuple[bool, str | None, float]:
     """Whether ``path`` keeps ``d_safe`` (m) from every obstacle and obeys
     ``kappa_max`` (1/m): ``(ok, reason, min_clearance)``."""
-    clearance = _min_clearance(path, obstacles)
+    clearance = min_path_clearance(path, obstacles)
     scale = max(1.0, path.length)
     # Touching (clearance 0) is a contact even when d_safe = 0.
     if clearance <= 0.0:

@@ -37,7 +37,7 @@ from . import _core
 from ._core import PHPath, PHQuintic, Pose
 from .errors import InvalidInputError
 from .geometry import MovingObstacle, Obstacle, as_obstacle, moving_clearance
-from .planning import Method, PlanResult, check_path, plan
+from .planning import Method, PlanResult, check_path, min_path_clearance, plan
 
 __all__ = [
     "SwarmScenario",
@@ -371,7 +371,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
             break
     def clearance(i: int) -> float:
         # Real obstacles only (the moving ones in time), not their stand-ins.
-        c = _min_clear(paths[i], sc.obstacles)
+        c = min_path_clearance(paths[i], sc.obstacles)
         for m in sc.moving:
             c = min(c, moving_clearance(paths[i], speeds[i], m).distance)
         return c
@@ -421,10 +421,6 @@ def _equalise(
         arrival = min(max(arrival, t_lo), t_hi)
         speeds = list(lens / arrival)
     return paths, speeds, arrival
-
-
-def _min_clear(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
-    return path.min_clearance(list(obstacles))[0] if obstacles else math.inf
 
 
 def _separations(paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray:
@@ -613,7 +609,7 @@ def simulate(
         events.append(Event(t_det, i, "detected", f"pop-up obstacle {j}", at))
         known[i].append(pop)
         rest = leg.path.sub_path(s_det, leg.path.length) if s_det < leg.path.length * (1 - 1e-12) else None
-        if rest is None or _min_clear(rest, [pop]) >= sc.d_safe:
+        if rest is None or min_path_clearance(rest, [pop]) >= sc.d_safe:
             continue  # the obstacle does not touch the remaining path
         if not replan:
             feasible, reason = False, f"vehicle {i} meets pop-up obstacle {j} and re-planning is off"
@@ -643,13 +639,14 @@ def simulate(
     else:
         min_sep = math.inf
     all_obs = list(sc.obstacles) + list(sc.popups)
-    min_clear = min((min((_min_clear(l.path, all_obs) for l in ls), default=math.inf) for ls in legs), default=math.inf)
-    # Moving obstacles: their distance to every vehicle at the sample times.
+    min_clear = min((min((min_path_clearance(l.path, all_obs) for l in ls), default=math.inf) for ls in legs), default=math.inf)
+    # Moving obstacles: certified closest approach of every flown leg (the
+    # obstacle seen from the leg's start time), in the core.
     for m in sc.moving:
-        for k, t in enumerate(times):
-            o = m.at(float(t))
-            for i in range(sc.n):
-                min_clear = min(min_clear, o.distance_to(positions[i, k]))
+        for ls in legs:
+            for l in ls:
+                if l.path.length > 0:
+                    min_clear = min(min_clear, moving_clearance(l.path, l.speed, m.from_time(l.t0)).distance)
     feasible = bool(feasible)
     if feasible and min_clear < sc.d_safe * (1 - 1e-9):
         feasible, reason = False, f"clearance {min_clear:.4g} m < d_safe in flight"

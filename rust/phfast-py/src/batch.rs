@@ -6,7 +6,7 @@ use crate::errors::{core, guarded, invalid_input};
 use crate::quintic::PyQuintic;
 use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use phfast_core::batch::{self, Magnitudes};
-use phfast_core::{PlanarPH, Pose, Select, C};
+use phfast_core::{PlanarPH, Pose, C};
 use pyo3::prelude::*;
 use std::sync::OnceLock;
 
@@ -186,12 +186,6 @@ impl PyBatch {
     }
 }
 
-fn select_or_default(select: Option<&Bound<'_, PyAny>>) -> PyResult<Select> {
-    match select {
-        Some(s) => convert::select(s),
-        None => Ok(Select::Rotation),
-    }
-}
 
 fn complex_rows(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<C>> {
     Ok(convert::rows::<2>(obj, name)?.into_iter().map(|[x, y]| C::new(x, y)).collect())
@@ -210,7 +204,7 @@ pub fn hermite_batch(
     d1: &Bound<'_, PyAny>,
     select: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBatch> {
-    let sel = select_or_default(select)?;
+    let sel = convert::select_opt(select)?;
     let (p0, p5) = (complex_rows(p0, "p0")?, complex_rows(p5, "p5")?);
     let (d0, d1) = (complex_rows(d0, "d0")?, complex_rows(d1, "d1")?);
     let curves = py.detach(|| core(|| batch::hermite_batch(&p0, &p5, &d0, &d1, sel)))?;
@@ -255,7 +249,7 @@ pub fn poses_batch(
     k1: Option<&Bound<'_, PyAny>>,
     select: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBatch> {
-    let sel = select_or_default(select)?;
+    let sel = convert::select_opt(select)?;
     let to_poses = |rows: Vec<[f64; 3]>, name: &str| -> PyResult<Vec<Pose>> {
         rows.into_iter()
             .enumerate()

@@ -174,6 +174,11 @@ pub fn opt_positive(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Opti
     }
 }
 
+/// The interpolant selector, defaulting to the least rotation index.
+pub fn select_opt(obj: Option<&Bound<'_, PyAny>>) -> PyResult<phfast_core::Select> {
+    obj.map_or(Ok(phfast_core::Select::Rotation), select)
+}
+
 /// Parses the interpolant selector.
 pub fn select(obj: &Bound<'_, PyAny>) -> PyResult<phfast_core::Select> {
     let is_numpy_int = !obj.is_instance_of::<PyBool>()

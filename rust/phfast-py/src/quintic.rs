@@ -100,10 +100,7 @@ impl PyQuintic {
         d1: &Bound<'_, PyAny>,
         select: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let sel = match select {
-            Some(s) => convert::select(s)?,
-            None => phfast_core::Select::Rotation,
-        };
+        let sel = convert::select_opt(select)?;
         let (p0, p5) = (convert::point(p0, "p0")?, convert::point(p5, "p5")?);
         let (d0, d1) = (convert::point(d0, "d0")?, convert::point(d1, "d1")?);
         core(|| hermite::hermite_select(p0, p5, d0, d1, sel)).map(PyQuintic::wrap)
@@ -143,10 +140,7 @@ impl PyQuintic {
         let g = convert::pose(goal, "goal")?;
         let k0 = convert::opt_real(k0, "k0")?;
         let k1 = convert::opt_real(k1, "k1")?;
-        let sel = match select {
-            Some(s) => convert::select(s)?,
-            None => phfast_core::Select::Rotation,
-        };
+        let sel = convert::select_opt(select)?;
         core(|| hermite::from_poses(&s, &g, k0, k1, sel)).map(PyQuintic::wrap)
     }
 
