@@ -251,6 +251,34 @@ def test_paper_safe_iff_cos_product_negative_grid():
             assert classify(*_pair(hs, hf)).safe == (math.cos(hs) * math.cos(hf) < 0), (ds, df)
 
 
+def test_cos_rule_differs_exactly_at_the_boundary_headings():
+    """The cosine form of the rule is the table's away from 90 and 270 deg;
+    at those headings the half-open bins decide (90 deg is Q2, 270 deg is
+    Q4), where the cosine is 0 up to rounding and its sign decides nothing.
+    On the 5-degree grid the two differ on 280 of the 5184 pairs, all of
+    them with a boundary heading."""
+    degs = np.arange(0.0, 360.0, 5.0)
+    differ = []
+    for ds in degs:
+        for df in degs:
+            hs, hf = math.radians(ds), math.radians(df)
+            table = classify(*_pair(hs, hf)).safe
+            cosine = math.cos(hs) * math.cos(hf) < 0
+            if table != cosine:
+                differ.append((ds, df))
+                assert ds in (90.0, 270.0) or df in (90.0, 270.0)
+    assert len(differ) == 280
+    assert (60.0, 90.0) in differ and classify(*_pair(math.radians(60), math.radians(90))).letter == "a"
+
+
+@pytest.mark.parametrize("ds, df, letter", [(0, 0, "g"), (0, 90, "a"), (90, 180, "d"), (180, 270, "f"), (270, 0, "c"),
+                                            (90, 90, "h"), (180, 180, "i"), (270, 270, "j"), (0, 180, "b"), (90, 270, "e")])
+def test_boundary_headings_classified_by_the_bin_they_open(ds, df, letter):
+    info = classify(*_pair(math.radians(ds), math.radians(df)))
+    assert info.letter == letter
+    assert info.safe == (letter in "abef")
+
+
 # ---------------------------------------------------------------------------
 # classify(): chord mode
 # ---------------------------------------------------------------------------

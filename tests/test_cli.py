@@ -233,7 +233,7 @@ def test_sweep(capsys, tmp_path):
     out_dir = tmp_path / "sw"
     code, out, err = run(capsys, "sweep", PAPER, "--step", "90", "--goal-range", "30", "60", "--out", str(out_dir))
     assert code == 0, err
-    assert "| method |" in out and "| curvature |" in out and "| waypoint |" in out
+    assert "| method |" in out and "| baseline |" in out and "| paper rule |" in out and "| waypoint (auto) |" in out
     assert "4 start x 1 goal headings = 4 pairs" in err
     assert "4/4" in err  # the progress bar
     with open(out_dir / "sweep_summary.csv") as f:

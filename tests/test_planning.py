@@ -317,9 +317,10 @@ def test_paper_scenario_each_method(method, kw):
         assert not r.feasible
 
 
-@pytest.mark.parametrize("rule", ["paper", "tangent", "search"])
+@pytest.mark.parametrize("rule", ["extended", "tangent", "search", "auto"])
 def test_paper_scenario_waypoint_is_feasible(rule):
-    """The paper's method solves its own example with every rule."""
+    """phfast's waypoint rules solve the paper's example (the literal rule
+    does not at kappa_max = 0.2: tests/test_rules.py)."""
     r = plan_waypoint(START, GOAL, [OBST], KAPPA, DSAFE, rule=rule)
     assert r.feasible, r.reason
     assert 1 <= len(r.waypoints) <= 2
@@ -443,13 +444,40 @@ def test_auto_picks_direct_when_direct_is_feasible():
     verify_result(r, START, GOAL, [far], KAPPA, DSAFE)
 
 
-def test_auto_is_feasible_if_a_method_is():
-    r = plan(START, GOAL, [OBST], KAPPA, DSAFE)
-    rs = [plan(START, GOAL, [OBST], KAPPA, DSAFE, method=m) for m in ("curvature", "waypoint")]
-    assert r.feasible == any(x.feasible for x in rs)
-    feas = [x.bending_energy for x in rs if x.feasible]
-    if feas:
-        assert r.bending_energy == pytest.approx(min(feas), rel=1e-12)
+AUTO_SCENES = {
+    "paper": [OBST],
+    "small off-centre": [Rectangle((13.0, 23.0), 3, 1.5)],
+    "circle": [Circle((15.5, 23.0), 2.0)],
+    "low": [Rectangle((15.0, 15.0), 8, 3)],
+}
+
+
+@pytest.mark.parametrize("name", list(AUTO_SCENES))
+def test_auto_returns_the_shorter_of_waypoint_and_baseline(name):
+    """auto = the waypoint method unless a single quintic shorter than its
+    path is feasible (the baseline pass, capped at that length)."""
+    obs = AUTO_SCENES[name]
+    r = plan(START, GOAL, obs, KAPPA, DSAFE)
+    wp = plan(START, GOAL, obs, KAPPA, DSAFE, method="waypoint")
+    base = plan(START, GOAL, obs, KAPPA, DSAFE, method="curvature", **{**phfast.planning.AUTO_BASELINE})
+    assert r.feasible == (wp.feasible or base.feasible)
+    if wp.feasible:
+        assert r.length <= wp.length
+    if base.feasible and (not wp.feasible or base.length < wp.length):
+        assert r.method == "curvature" and r.length == pytest.approx(base.length, rel=1e-9)
+    else:
+        assert r.method == "waypoint"
+    verify_result(r, START, GOAL, obs, KAPPA, DSAFE)
+
+
+def test_auto_prefers_a_shorter_single_quintic():
+    """A scene where one quintic clears with a modest bend: auto returns it."""
+    obs = [Circle((14.0, 20.0), 1.0)]
+    r = plan(START, GOAL, obs, KAPPA, DSAFE)
+    wp = plan(START, GOAL, obs, KAPPA, DSAFE, method="waypoint")
+    assert r.feasible and r.method == "curvature"
+    assert not wp.feasible or r.length < wp.length
+    verify_result(r, START, GOAL, obs, KAPPA, DSAFE)
 
 
 # ---------------------------------------------------------------------------

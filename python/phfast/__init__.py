@@ -39,7 +39,7 @@ from ._core import (
 )
 from .geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle, moving_clearance
 from .cases import CaseInfo, classify, intermediate_heading, quadrant
-from .planning import PlanResult, check_path, plan, plan_curvature, plan_waypoint
+from .planning import PlanResult, check_path, free_length, plan, plan_curvature, plan_waypoint
 from .swarm import SwarmPlan, SwarmScenario, Timeline, formation, plan_swarm, simulate
 
 __all__ = [
@@ -71,6 +71,7 @@ __all__ = [
     "as_obstacle",
     "check_path",
     "classify",
+    "free_length",
     "intermediate_heading",
     "plan",
     "plan_curvature",

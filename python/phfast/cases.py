@@ -16,23 +16,31 @@ f      Q3, Q4                                safe
 g-j    both in Q1, Q2, Q3, Q4                unsafe
 =====  ====================================  =======
 
-"Inverted" means the start quadrant is the larger one. An equivalent form of
-the paper's rule: safe iff ``cos(theta_s) * cos(theta_f) < 0``.
+"Inverted" means the start quadrant is the larger one. Away from the
+boundary headings pi/2 and 3pi/2 the rule reads: safe iff
+``cos(theta_s) * cos(theta_f) < 0``. At those two headings the cosine is 0
+and the half-open bins decide: 90 deg is in Q2, so (60, 90) is case a, safe,
+where the cosine test would say unsafe (280 of the 5 184 pairs of a 5-degree
+grid differ).
 
 ``mode="paper"`` classifies in the world frame, as the paper does (its
 scenario flies roughly along +y). ``mode="chord"`` first rotates the frame so
 that the chord from start to goal points along +y, which makes the verdict
 independent of the world frame (safe iff ``sin(theta_s - phi) *
-sin(theta_f - phi) < 0``, ``phi`` the chord direction).
+sin(theta_f - phi) < 0``, ``phi`` the chord direction, likewise away from
+the bins' boundaries).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
+from . import args
 from ._core import Pose
+from .errors import InvalidInputError
 
 __all__ = [
     "CASES",
@@ -113,22 +121,26 @@ def frame_rotation(start: Pose, goal: Pose, mode: Mode = "paper") -> float:
     if mode == "chord":
         phi = math.atan2(goal.y - start.y, goal.x - start.x)
         return math.pi / 2 - phi
-    raise ValueError(f"mode must be 'paper' or 'chord', got {mode!r}")
+    raise InvalidInputError(f"mode must be 'paper' or 'chord', got {mode!r}")
 
 
-def classify(start: Pose, goal: Pose, mode: Mode = "paper") -> CaseInfo:
-    """The paper's case of the pose pair ``start`` -> ``goal``."""
+def classify(start: Pose | Sequence[float], goal: Pose | Sequence[float], mode: Mode = "paper") -> CaseInfo:
+    """The paper's case of the pose pair ``start`` -> ``goal`` (each a
+    ``Pose`` or ``(x, y, heading)``, radians) in the frame ``mode``."""
+    start, goal = args.as_pose(start, "start"), args.as_pose(goal, "goal")
+    args.check_choice(mode, "mode", ("paper", "chord"))
     rot = frame_rotation(start, goal, mode)
     qs, qf = quadrant(start.heading + rot), quadrant(goal.heading + rot)
     letter = _PAIR_TO_CASE[(min(qs, qf), max(qs, qf))]
     return CaseInfo(letter, qs > qf, letter in SAFE_CASES, qs, qf, mode)
 
 
-def intermediate_heading(start: Pose, goal: Pose, mode: Mode = "paper") -> float | None:
+def intermediate_heading(start: Pose, goal: Pose, mode: Mode = "paper", case: CaseInfo | None = None) -> float | None:
     """Heading (radians, world frame, in [0, 2pi)) of the intermediate pose
     by section 4.2, or None for a safe case. The rule adds +-pi/2 to the
-    start heading, which is the same in every frame."""
-    info = classify(start, goal, mode)
+    start heading, which is the same in every frame. ``case``: the pair's
+    case if already classified (in ``mode``), so it is not derived again."""
+    info = case if case is not None and case.mode == mode else classify(start, goal, mode)
     if info.safe:
         return None
     inverted = info.inverted if info.letter in "cd" else False

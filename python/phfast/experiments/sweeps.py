@@ -1,0 +1,160 @@
+"""Sweeps over heading pairs: every (start heading, goal heading) of a grid
+planned by each method, feasibility under both definitions
+(:mod:`.methods`), lengths, energies and the case of every pair."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..cases import SAFE_CASES
+from ..planning import free_length, plan_curvature, plan_waypoint
+from .methods import CAP_RATIO
+from .scenes import Scenario
+
+__all__ = ["SWEEP_METHODS", "PAPER_METHOD", "SweepResult", "sweep", "band_mask", "PAPER_BAND"]
+
+Progress = Callable[[int, int], None]
+
+#: The methods of a sweep: label -> planner arguments. The baseline is
+#: solved for the *shortest* feasible curve: feasibility at any length does
+#: not depend on the objective, and the shortest decides the capped one.
+SWEEP_METHODS: dict[str, dict[str, Any]] = {
+    "baseline": {"method": "curvature", "objective": "length", "tol": 1e-2, "explain": False},
+    "paper rule": {"method": "waypoint", "rule": "paper"},
+    "waypoint (auto)": {"method": "waypoint", "rule": "auto"},
+}
+
+#: A derived column: the paper's procedure, curvature manipulation for the
+#: safe cases and its literal waypoint rule for the unsafe ones.
+PAPER_METHOD = "paper's procedure"
+
+#: The paper's band of baseline success on the first quadrant (degrees).
+PAPER_BAND = ((40.0, 60.0), (30.0, 55.0))
+
+
+@dataclass
+class SweepResult:
+    """Outcome of every (start heading, goal heading) pair, per method:
+    arrays of shape ``(len(start_deg), len(goal_deg))``. Lengths in m,
+    energies in 1/m, NaN where a method returned no path."""
+
+    start_deg: np.ndarray
+    goal_deg: np.ndarray
+    feasible: dict[str, np.ndarray]
+    energy: dict[str, np.ndarray]
+    length: dict[str, np.ndarray]
+    case: np.ndarray
+    l_free: np.ndarray
+    seconds: float = 0.0
+
+    def capped(self, method: str) -> np.ndarray:
+        """Feasible with length <= CAP_RATIO x L_free."""
+        with np.errstate(invalid="ignore"):
+            return self.feasible[method] & (self.length[method] <= CAP_RATIO * self.l_free * (1 + 1e-9))
+
+    def ok(self, method: str, definition: str) -> np.ndarray:
+        """Feasible under ``definition``: ``"any"`` or ``"capped"``."""
+        return self.feasible[method] if definition == "any" else self.capped(method)
+
+    def with_paper_method(self) -> SweepResult:
+        """This result with the derived :data:`PAPER_METHOD` column (needs
+        the ``baseline`` and ``paper rule`` columns)."""
+        safe = np.isin(np.char.rstrip(self.case, "'"), list(SAFE_CASES))
+        out = SweepResult(self.start_deg, self.goal_deg, dict(self.feasible), dict(self.energy), dict(self.length),
+                          self.case, self.l_free, self.seconds)
+        for d in (out.feasible, out.energy, out.length):
+            d[PAPER_METHOD] = np.where(safe, d["baseline"], d["paper rule"])
+        return out
+
+    def summary(self) -> list[dict[str, Any]]:
+        """Per method and definition: pairs, feasible count and fraction,
+        mean and worst length and energy over the feasible pairs."""
+        rows = []
+        for m in self.feasible:
+            for definition in ("any", "capped"):
+                ok = self.ok(m, definition)
+                e, ln = self.energy[m][ok], self.length[m][ok]
+                rows.append(
+                    {
+                        "method": m,
+                        "feasible if": "any length" if definition == "any" else f"L <= {CAP_RATIO} L_free",
+                        "pairs": int(ok.size),
+                        "feasible": int(ok.sum()),
+                        "feasible_fraction": float(ok.mean()) if ok.size else math.nan,
+                        "mean_length_m": float(ln.mean()) if ln.size else math.nan,
+                        "worst_length_m": float(ln.max()) if ln.size else math.nan,
+                        "mean_energy_per_m": float(e.mean()) if e.size else math.nan,
+                        "worst_energy_per_m": float(e.max()) if e.size else math.nan,
+                    }
+                )
+        return rows
+
+
+def band_mask(res: SweepResult, band: tuple[tuple[float, float], tuple[float, float]] = PAPER_BAND) -> np.ndarray:
+    """Which pairs lie inside the paper's band (start and goal headings)."""
+    s, g = np.meshgrid(res.start_deg, res.goal_deg, indexing="ij")
+    (s0, s1), (g0, g1) = band
+    return (s >= s0) & (s <= s1) & (g >= g0) & (g <= g1)
+
+
+def _plan_pair(sc: Scenario, sd: float, gd: float, methods: dict[str, dict[str, Any]]):
+    s2 = sc.with_headings(sd, gd)
+    out = {}
+    case = ""
+    for label, args in methods.items():
+        args = dict(args)
+        method = args.pop("method")
+        planner = plan_curvature if method == "curvature" else plan_waypoint
+        r = planner(s2.start, s2.goal, s2.obstacles, s2.kappa_max, s2.d_safe, **args)
+        out[label] = (r.feasible, r.length, r.bending_energy)
+        case = r.case.letter + ("'" if r.case.inverted else "")
+    return out, case, free_length(s2.start, s2.goal, s2.kappa_max)
+
+
+def sweep(
+    sc: Scenario,
+    start_deg: Sequence[float] | np.ndarray,
+    goal_deg: Sequence[float] | np.ndarray,
+    methods: dict[str, dict[str, Any]] | None = None,
+    progress: Progress | None = None,
+    workers: int = 2,
+) -> SweepResult:
+    """Plans ``sc`` for every pair of start and goal headings (degrees)
+    with each of ``methods`` (default :data:`SWEEP_METHODS`; each a
+    ``"curvature"`` or ``"waypoint"`` method with its options). Pairs run on
+    ``workers`` threads: the batch work inside each planner runs in Rust
+    without the GIL, so threads overlap it. Results do not depend on
+    ``workers``."""
+    methods = methods or SWEEP_METHODS
+    for label, args in methods.items():
+        if args.get("method") not in ("curvature", "waypoint"):
+            raise ValueError(f"methods[{label!r}]: method must be 'curvature' or 'waypoint', got {args.get('method')!r}")
+    sdeg, gdeg = np.asarray(start_deg, float), np.asarray(goal_deg, float)
+    shape = (len(sdeg), len(gdeg))
+    feas = {m: np.zeros(shape, bool) for m in methods}
+    energy = {m: np.full(shape, np.nan) for m in methods}
+    length = {m: np.full(shape, np.nan) for m in methods}
+    case = np.empty(shape, dtype="<U2")
+    l_free = np.full(shape, np.inf)
+    pairs = [(i, j) for i in range(shape[0]) for j in range(shape[1])]
+    t0 = time.perf_counter()
+
+    def work(ij: tuple[int, int]):
+        i, j = ij
+        return ij, _plan_pair(sc, sdeg[i], gdeg[j], methods)
+
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
+        for done, ((i, j), (res, c, lf)) in enumerate(ex.map(work, pairs), 1):
+            for m, (ok, ln, en) in res.items():
+                feas[m][i, j], length[m][i, j], energy[m][i, j] = ok, ln, en
+            case[i, j], l_free[i, j] = c, lf
+            if progress:
+                progress(done, len(pairs))
+    return SweepResult(sdeg, gdeg, feas, energy, length, case, l_free, time.perf_counter() - t0)

@@ -1,0 +1,102 @@
+"""The one feasibility rule of a planned path, used by every planner, the
+swarm and the tests.
+
+* **Clearance** (m): a path is clear of an obstacle when its exact clearance
+  is ``> 0`` (touching is a contact, also with ``d_safe = 0``) and
+  ``>= d_safe - CLEAR_RTOL * scale``, ``scale = max(1 m, path length)``: the
+  root solver's precision, relative to the scene, nothing looser.
+* **Curvature** (1/m): ``max |kappa| <= kappa_max * (1 + KAPPA_RTOL)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import args
+from .._core import PHPath, PHQuintic, Pose
+from ..geometry import Obstacle
+
+__all__ = [
+    "CLEAR_RTOL",
+    "KAPPA_RTOL",
+    "is_clear",
+    "clear_mask",
+    "kappa_mask",
+    "min_path_clearance",
+    "check_path",
+    "verdict",
+    "blocked_end",
+]
+
+CLEAR_RTOL = 1e-9
+KAPPA_RTOL = 1e-12
+
+
+def is_clear(clearance: float, d_safe: float, scale: float) -> bool:
+    """Whether a clearance (m) satisfies ``d_safe`` (m) on a scene of size
+    ``scale`` (m): the rule above."""
+    return clearance > 0.0 and clearance >= d_safe - CLEAR_RTOL * max(1.0, scale)
+
+
+def clear_mask(clearance: np.ndarray, d_safe: float, scale: float) -> np.ndarray:
+    """:func:`is_clear` over an array of clearances."""
+    return (clearance > 0.0) & (clearance >= d_safe - CLEAR_RTOL * max(1.0, scale))
+
+
+def kappa_mask(kappa: np.ndarray, kappa_max: float | None) -> np.ndarray:
+    """Whether each max curvature obeys ``kappa_max`` (all, for None)."""
+    if kappa_max is None:
+        return np.ones(np.shape(kappa), bool)
+    return np.asarray(kappa) <= kappa_max * (1 + KAPPA_RTOL)
+
+
+def min_path_clearance(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
+    """Smallest exact clearance (m) of ``path`` over ``obstacles`` (inf for none)."""
+    if not obstacles:
+        return math.inf
+    return path.min_clearance(list(obstacles))[0]
+
+
+def check_path(
+    path: PHPath | PHQuintic, obstacles: Sequence[Any], kappa_max: float | None, d_safe: float
+) -> tuple[bool, str | None, float]:
+    """Whether ``path`` (a ``PHPath`` or ``PHQuintic``) keeps ``d_safe`` (m)
+    from every obstacle and obeys ``kappa_max`` (1/m, None for no bound):
+    ``(ok, reason, min_clearance)``. Arguments are validated."""
+    if isinstance(path, PHQuintic):
+        path = PHPath([path])
+    if not isinstance(path, PHPath):
+        raise TypeError(f"path must be a PHPath or PHQuintic, got {type(path).__name__}")
+    k, d = args.check_bounds(kappa_max, d_safe)
+    return verdict(path, args.as_obstacles(obstacles), k, d)
+
+
+def verdict(
+    path: PHPath, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float
+) -> tuple[bool, str | None, float]:
+    """:func:`check_path` without the argument checks (the planners' inner loops)."""
+    clearance = min_path_clearance(path, obstacles)
+    if clearance <= 0.0:
+        return False, "the path touches or crosses an obstacle", clearance
+    if not is_clear(clearance, d_safe, path.length):
+        return False, f"clearance {clearance:.6g} m < d_safe {d_safe:.6g} m", clearance
+    if kappa_max is not None and not kappa_mask(np.array([path.max_curvature]), kappa_max)[0]:
+        return False, f"max curvature {path.max_curvature:.6g} 1/m > kappa_max {kappa_max:.6g} 1/m", clearance
+    return True, None, clearance
+
+
+def blocked_end(start: Pose, goal: Pose, obstacles: Sequence[Obstacle], d_safe: float) -> str | None:
+    """Why no path can exist because an end lies inside an obstacle or within
+    ``d_safe`` of it (touching counts), or None."""
+    for name, p in (("start", start), ("goal", goal)):
+        for i, o in enumerate(obstacles):
+            d = o.distance_to(p.position)
+            if d <= 0.0:
+                return f"{name} lies inside (or on) obstacle {i}"
+            if not is_clear(d, d_safe, start.distance_to(goal)):
+                return f"{name} lies within d_safe of obstacle {i} ({d:.6g} m < {d_safe:.6g} m)"
+    return None

@@ -1,0 +1,237 @@
+"""The paper's method and phfast's extensions of it: an intermediate pose
+per blocking obstacle, joined to its neighbours by two PH quintics (a G1
+``PHPath``). The rules are in :mod:`~phfast.planning.rules` (paper,
+extended, tangent) and :mod:`~phfast.planning.search`; ``"auto"`` is the
+tangent rule, then the search when the tangent rule finds nothing."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, Literal
+
+import numpy as np
+
+from .._core import PHPath, Pose
+from ..cases import CaseInfo, Mode, classify, intermediate_heading
+from ..errors import InvalidInputError
+from ..geometry import Obstacle
+from .. import args as v
+from .chains import Objective, chain_scores, join
+from .result import PlanResult, make_result
+from .rules import rounds
+from .search import Waypoint, search_waypoint
+from .verify import blocked_end, verdict
+
+__all__ = ["RULES", "DEFAULT_RULE", "Rule", "plan_waypoint"]
+
+Rule = Literal["paper", "extended", "tangent", "search", "auto"]
+RULES: tuple[str, ...] = ("paper", "extended", "tangent", "search", "auto")
+
+#: The waypoint rule used when none is given: "auto" = the tangent rule with
+#: its iterative process first (well under a millisecond on the paper's
+#: scene), the search only when that finds nothing.
+DEFAULT_RULE: Rule = "auto"
+
+_GROWING = (1, 2, 8, 1000)  # rounds evaluated per batch: cheap when the first works
+
+
+def _process(
+    a: Pose, b: Pose, obstacle: Obstacle, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float,
+    rule: str, heading: float | None, objective: Objective, max_iterations: int,
+) -> tuple[Waypoint | None, int, list[Waypoint]]:
+    """The iterative process of ``rule``: the first round (of at most
+    ``max_iterations``) holding a feasible chain gives the best chain of that
+    round. Returns it (or None), the rounds used, and one chain per round
+    tried (the least violating) for figures."""
+    history: list[Waypoint] = []
+    gen = rounds(rule, a, b, obstacle, d_safe, heading)
+    used = 0
+    for size in _GROWING:
+        batch: list[tuple[np.ndarray, np.ndarray]] = []
+        while len(batch) < size and used + len(batch) < max_iterations:
+            nxt = next(gen, None)
+            if nxt is None:
+                break
+            batch.append(nxt)
+        if not batch:
+            break
+        wps = np.concatenate([w for w, _ in batch])
+        ks = np.concatenate([k for _, k in batch])
+        round_of = np.concatenate([np.full(len(w), used + i) for i, (w, _) in enumerate(batch)])
+        feasible, value, violation = chain_scores(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle])
+        for r in range(used, used + len(batch)):
+            mine = np.flatnonzero(round_of == r)
+            ok = mine[feasible[mine]]
+            j = int(ok[int(np.argmin(value[ok]))]) if ok.size else int(mine[int(np.argmin(violation[mine]))])
+            history.append((float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j]))
+            if ok.size:
+                return history[-1], r + 1, history
+        used += len(batch)
+    return None, used, history
+
+
+def _insert(
+    a: Pose, b: Pose, case: CaseInfo, obstacle: Obstacle, obstacles: Sequence[Obstacle], kappa_max: float | None,
+    d_safe: float, rule: str, mode: Mode, objective: Objective, max_iterations: int,
+) -> tuple[Waypoint | None, int, list[Waypoint]]:
+    heading = intermediate_heading(a, b, mode, case)
+    if rule == "search":
+        best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, intermediate_heading(a, b, "paper"))
+        return best, 1, [best] if best is not None else []
+    return _process(a, b, obstacle, obstacles, kappa_max, d_safe, rule, heading, objective, max_iterations)
+
+
+def _first_violation(path: PHPath, obstacles: Sequence[Obstacle], d_safe: float) -> tuple[int, int] | None:
+    """(segment, obstacle index) of the first place where the path comes
+    within ``d_safe`` of an obstacle, or None."""
+    best: tuple[float, int, int] | None = None
+    margin = max(d_safe * (1 - 1e-9), 0.0)
+    for j, o in enumerate(obstacles):
+        c = path.first_contact(o, margin)
+        if c is not None and (best is None or c[2] < best[0]):
+            best = (c[2], c[0], j)
+    return None if best is None else (best[1], best[2])
+
+
+def _tune_magnitudes(poses, kscales, obstacles, kappa_max, d_safe):
+    """Imposes ``kappa_max`` by scaling every segment's tangent magnitudes
+    by a common factor; returns the least-energy feasible scales and the rounds."""
+    factors = np.geomspace(0.3, 4.0, 40)
+    best = (math.inf, kscales)
+    for f in factors:
+        ks = [(s0 * f, s1 * f) for s0, s1 in kscales]
+        path = join(poses, ks)
+        ok, _, _ = verdict(path, obstacles, kappa_max, d_safe)
+        if ok and path.bending_energy < best[0]:
+            best = (path.bending_energy, ks)
+    return best[1], len(factors)
+
+
+def _validate(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints):
+    s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
+    if s.distance_to(g) == 0.0:
+        raise InvalidInputError(f"start and goal positions coincide: {s.position}")
+    k, d = v.check_bounds(kappa_max, d_safe)
+    v.check_choice(rule, "rule", RULES)
+    v.check_choice(mode, "mode", ("paper", "chord"))
+    v.check_choice(objective, "objective", ("energy", "length"))
+    it = v.check_count(max_iterations, "max_iterations", 0)
+    nw = v.check_count(max_waypoints, "max_waypoints", 0, allow_none=True)
+    return s, g, v.as_obstacles(obstacles), k, d, it, nw
+
+
+def plan_waypoint(
+    start: Pose | Sequence[float],
+    goal: Pose | Sequence[float],
+    obstacles: Sequence[Any] = (),
+    kappa_max: float | None = None,
+    d_safe: float = 0.0,
+    *,
+    rule: Rule | None = None,
+    mode: Mode = "paper",
+    objective: Objective = "energy",
+    max_iterations: int = 200,
+    max_waypoints: int | None = None,
+    case: CaseInfo | None = None,
+) -> PlanResult:
+    """The waypoint method: one intermediate pose per blocking obstacle
+    (the first obstacle the path meets, then the next), two PH quintics
+    around each, every chain re-checked against all obstacles.
+
+    ``rule``: ``"paper"`` (section 4.1-4.2 and Figure 16 literally),
+    ``"extended"``, ``"tangent"``, ``"search"`` or ``"auto"`` (default; see
+    :mod:`~phfast.planning.rules`). ``max_iterations`` bounds the rounds of
+    the iterative process per waypoint; ``max_waypoints`` (default twice the
+    obstacles) the waypoints. ``case``: the pair's case when the caller has
+    classified it already."""
+    rule = rule or DEFAULT_RULE
+    s, g, obs, kappa_max, d_safe, max_iterations, max_wp = _validate(
+        start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints
+    )
+    case = case or classify(s, g, mode)
+    blocked = blocked_end(s, g, obs, d_safe)
+    if blocked is not None:
+        return make_result(None, obs, kappa_max, d_safe, "waypoint", case, reason=blocked, rule=rule)
+    if rule == "auto":
+        first = _plan(s, g, obs, kappa_max, d_safe, "tangent", mode, objective, max_iterations, max_wp, case)
+        if first.feasible:
+            return first
+        second = _plan(s, g, obs, kappa_max, d_safe, "search", mode, objective, max_iterations, max_wp, case)
+        if second.feasible:
+            return PlanResult(**{**second.__dict__, "iterations": first.iterations + second.iterations})
+        return first
+    return _plan(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case)
+
+
+def _plan(
+    start: Pose, goal: Pose, obstacles: list[Obstacle], kappa_max: float | None, d_safe: float, rule: str, mode: Mode,
+    objective: Objective, max_iterations: int, max_waypoints: int | None, case: CaseInfo,
+) -> PlanResult:
+    poses: list[Pose] = [start, goal]
+    kscales: list[tuple[float, float]] = [(1.0, 1.0)]  # per segment (k_start, k_end) x chord
+    cases: list[CaseInfo] = [case]  # per segment
+    waypoints: list[Pose] = []
+    iterations = 0
+    stages: list[PHPath] = []
+    limit = max_waypoints if max_waypoints is not None else max(1, 2 * len(obstacles))
+    handled: set[tuple[Any, ...]] = set()
+
+    def insert(seg: int, wp: Waypoint) -> None:
+        w = Pose(wp[0], wp[1], wp[2])
+        poses.insert(seg + 1, w)
+        kscales[seg : seg + 1] = [(wp[3][0], wp[3][1]), (wp[3][2], wp[3][3])]
+        cases[seg : seg + 1] = [classify(poses[seg], w, mode), classify(w, poses[seg + 2], mode)]
+        waypoints.append(w)
+
+    def result(reason: str | None = None) -> PlanResult:
+        path = join(poses, kscales)
+        return make_result(path, obstacles, kappa_max, d_safe, "waypoint", case, waypoints, iterations, stages, reason, rule)
+
+    while True:
+        path = join(poses, kscales)
+        stages.append(path)
+        if verdict(path, obstacles, kappa_max, d_safe)[0] or len(waypoints) >= limit:
+            break
+        hit = _first_violation(path, obstacles, d_safe)
+        if hit is None:
+            # Clearance holds but the curvature bound does not: tune magnitudes.
+            kscales, it = _tune_magnitudes(poses, kscales, obstacles, kappa_max, d_safe)
+            iterations += it
+            path = join(poses, kscales)
+            stages.append(path)
+            if verdict(path, obstacles, kappa_max, d_safe)[0] or not obstacles or rule == "paper":
+                break
+            # Still too curved (e.g. a turn-around at the goal): a searched
+            # waypoint around the nearest obstacle gives the shape freedom a
+            # single quintic lacks; its segment is the most curved one.
+            seg = int(np.argmax([q.max_curvature for q in path.segments]))
+            obs_index = int(path.min_clearance(list(obstacles))[1])
+            if (seg, obs_index, "kappa") in handled:
+                break
+            handled.add((seg, obs_index, "kappa"))
+            wp, it, _ = _insert(poses[seg], poses[seg + 1], cases[seg], obstacles[obs_index], obstacles, kappa_max,
+                                d_safe, "search", mode, objective, max_iterations)
+            iterations += it
+            if wp is None:
+                break
+            insert(seg, wp)
+            continue
+        seg, obs_index = hit
+        if (seg, obs_index) in handled:
+            break
+        handled.add((seg, obs_index))
+        a, b = poses[seg], poses[seg + 1]
+        if rule == "paper" and cases[seg].safe:
+            return result(f"segment {seg} is {cases[seg]}: the paper handles safe cases by curvature manipulation, "
+                          "not a waypoint (method='curvature')")
+        wp, it, hist = _insert(a, b, cases[seg], obstacles[obs_index], obstacles, kappa_max, d_safe, rule, mode,
+                               objective, max_iterations)
+        iterations += it
+        stages += [join([a, Pose(h[0], h[1], h[2]), b], [(h[3][0], h[3][1]), (h[3][2], h[3][3])]) for h in hist]
+        if wp is None:
+            if hist:  # keep the least-bad attempt, so the result shows it
+                insert(seg, hist[-1])
+            return result(f"no intermediate pose found around obstacle {obs_index} ({rule} rule, {it} rounds)")
+        insert(seg, wp)
+    return result()
