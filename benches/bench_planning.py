@@ -42,6 +42,31 @@ def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
     return phfast.SwarmScenario(starts, goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=tuple(obs))
 
 
+def median_of(fn, k: int = 21) -> float:
+    ts = []
+    for _ in range(k):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def one_obstacle_scenes(n: int = 40, seed: int = 7) -> list[tuple[phfast.Pose, phfast.Pose, object]]:
+    """Random one-obstacle scenes around the paper's: chords 20-60 m, any
+    headings, a circle or a rectangle on or near the chord."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        chord, phi = rng.uniform(20, 60), rng.uniform(0, 2 * math.pi)
+        s = phfast.Pose(0.0, 0.0, rng.uniform(0, 2 * math.pi))
+        g = phfast.Pose(chord * math.cos(phi), chord * math.sin(phi), rng.uniform(0, 2 * math.pi))
+        f, off = rng.uniform(0.3, 0.7), rng.uniform(-3, 3)
+        c = (f * g.x - off * math.sin(phi), f * g.y + off * math.cos(phi))
+        o = phfast.Circle(c, rng.uniform(1, 4)) if rng.random() < 0.5 else phfast.Rectangle(c, rng.uniform(3, 9), rng.uniform(1, 3), rng.uniform(0, math.pi))
+        out.append((s, g, o))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -49,17 +74,23 @@ def main() -> None:
     args = ap.parse_args()
     rows = []
     sc = ex.paper_scenario()
-    t_wp = best_of(lambda: sc.plan("waypoint"))
-    t_base = best_of(lambda: sc.plan("curvature"), 3)
-    rows.append(("paper scenario, proposed method (iterations included)", t_wp, 2e-3))
-    rows.append(("paper scenario, baseline (same run, for comparison)", t_base, math.nan))
+    t_default = median_of(lambda: sc.plan())
+    t_wp = median_of(lambda: sc.plan("waypoint"))
+    t_base = median_of(lambda: sc.plan("curvature"), 5)
+    rows.append(("paper scenario, default plan() (method auto), median", t_default, 1e-3))
+    rows.append(("paper scenario, waypoint method (rule auto), median", t_wp, 2e-3))
+    rows.append(("paper scenario, fair baseline (least energy), median (same run)", t_base, math.nan))
+    scenes = one_obstacle_scenes(20 if args.quick else 40)
+    per_scene = [median_of(lambda s=s, g=g, o=o: phfast.plan(s, g, [o], 0.2, 1.0), 5) for s, g, o in scenes]
+    rows.append((f"default plan(), median over {len(scenes)} random one-obstacle scenes", float(np.median(per_scene)), 2e-3))
+    rows.append((f"  same, slowest of the {len(scenes)}", float(np.max(per_scene)), math.nan))
     if not args.no_sweep:
         step = 30.0 if args.quick else 5.0
         h = np.arange(0, 360, step)
         t0 = time.perf_counter()
         ex.sweep(sc, h, h)
         t_full = time.perf_counter() - t0
-        rows.append((f"heading sweep {len(h)}x{len(h)}, both methods", t_full, 60.0 if step == 5.0 else math.nan))
+        rows.append((f"heading sweep {len(h)}x{len(h)}, baseline + paper rule + auto", t_full, 60.0 if step == 5.0 else math.nan))
     times, feasible, first_ok = [], 0, None
     for seed in range(1, 9):
         sw_s = swarm_10_20(seed)

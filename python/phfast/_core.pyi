@@ -158,6 +158,32 @@ def poses_batch(
     k1: float | npt.ArrayLike | None = None,
     select: _Select | None = None,
 ) -> QuinticBatch: ...
+def pose_pair_grid_scores(
+    start: Pose | Sequence[float],
+    goal: Pose | Sequence[float],
+    k0: npt.ArrayLike,
+    k1: npt.ArrayLike,
+    obstacles: Sequence[object],
+    kappa_cap: _Real | None = None,
+    length_cap: _Real | None = None,
+    cutoff: _Real | None = None,
+    branches: npt.ArrayLike | None = None,
+) -> tuple[_F64, _F64, _F64]:
+    """Staged scores of the curves start -> goal with tangent magnitudes
+    (k0[i], k1[i]) (m, 1-D arrays of N finite values > 0) on each Hermite
+    branch b = 0..3 (``poses_batch(.., select=b)``), in one GIL-free call:
+    ``(length, max_curvature, clearance)``, float64 arrays of shape (4, N)
+    (m, 1/m, m), row b = branch b. ``length`` is always exact.
+    ``max_curvature`` is exact where length <= length_cap, inf elsewhere;
+    but where the closed-form end curvature max(|kappa(0)|, |kappa(1)|)
+    exceeds kappa_cap, that value (a lower bound, > kappa_cap) is reported
+    instead. ``clearance`` (over ``obstacles``, as ``min_clearance(..,
+    cutoff)[0]``: exact up to ``cutoff`` m, possibly a lower bound above it)
+    is computed only where max_curvature <= kappa_cap and length <=
+    length_cap; inf elsewhere and without obstacles. Caps (1/m, m): None or
+    inf = no bound; caps and cutoff must be >= 0. ``branches`` (N,) of
+    0..3: only that branch of each candidate is scored, the other rows of
+    its column are inf."""
 
 # --------------------------------------------------------------------------
 # Obstacles, paths, clearance and separation

@@ -336,9 +336,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     pairs = []
     for i, s in enumerate(res.start_deg):
         for j, g in enumerate(res.goal_deg):
-            row: dict[str, Any] = {"start_deg": float(s), "goal_deg": float(g), "case": str(res.case[i, j])}
+            row: dict[str, Any] = {"start_deg": float(s), "goal_deg": float(g), "case": str(res.case[i, j]),
+                                   "l_free_m": float(res.l_free[i, j])}
             for meth in res.feasible:
                 row[f"feasible_{meth}"] = bool(res.feasible[meth][i, j])
+                row[f"feasible_capped_{meth}"] = bool(res.capped(meth)[i, j])
                 row[f"energy_{meth}"] = float(res.energy[meth][i, j])
                 row[f"length_m_{meth}"] = float(res.length[meth][i, j])
             pairs.append(row)

@@ -30,9 +30,9 @@ from .._core import PHPath, PHQuintic, Pose
 from ..cases import CaseInfo, Mode, classify
 from ..errors import InvalidInputError
 from ..geometry import Obstacle
-from .chains import Objective, clearances
+from .chains import Objective
 from .result import PlanResult, make_result
-from .verify import blocked_end, clear_mask, kappa_mask
+from .verify import KAPPA_RTOL, blocked_end, clear_mask, kappa_mask
 
 __all__ = ["plan_curvature", "free_length", "DEFAULT_K_RANGE", "DEFAULT_GRID"]
 
@@ -40,12 +40,15 @@ DEFAULT_K_RANGE = (0.05, 12.0)
 DEFAULT_GRID = 48
 DEFAULT_TOL = 1e-4
 _MAX_BASINS = 8
+# After this many rounds of refinement, basins whose value exceeds the best's
+# by this factor are dropped (a refinement moves within about a grid cell).
+_KEEP_ALL_ROUNDS, _DROP_ABOVE = 3, 1.2
 _DIRECTIONS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)], float)
 
 
 class _Problem:
     """One baseline problem: the poses, constraints and objective, and a
-    batch evaluator of (branch, log k0, log k1) candidates."""
+    batch evaluator of magnitude pairs on all four branches at once."""
 
     def __init__(self, start: Pose, goal: Pose, obstacles: Sequence[Obstacle], kappa_max: float | None,
                  d_safe: float, objective: str, max_length: float) -> None:
@@ -55,47 +58,34 @@ class _Problem:
         self._s = np.array([start.x, start.y, start.heading])
         self._g = np.array([goal.x, goal.y, goal.heading])
 
-    def batch(self, branch: int, k0: np.ndarray, k1: np.ndarray) -> _core.QuinticBatch:
-        n = len(k0)
-        return _core.poses_batch(np.tile(self._s, (n, 1)), np.tile(self._g, (n, 1)), k0, k1, select=branch)
-
-    def evaluate(self, branch: int, k0: np.ndarray, k1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Objective value (inf where infeasible) and max curvature (inf
-        where not computed), per candidate (magnitudes in metres). Cheap
-        tests first: the length cap, the curvature at the two ends (closed
-        form), the exact max curvature, then clearance, then the objective."""
-        b = self.batch(branch, k0, k1)
-        value = np.full(len(k0), np.inf)
-        kappa = np.full(len(k0), np.inf)
-        idx = np.flatnonzero(b.length <= self.max_length)
-        if self.kappa_max is not None and idx.size:
-            idx = idx[kappa_mask(_end_curvature(b.w[idx]), self.kappa_max)]
-        if not idx.size:
-            return value, kappa
-        sub = b.take(idx)
-        kappa[idx] = sub.max_curvature
-        keep = kappa_mask(kappa[idx], self.kappa_max)
-        idx, sub = idx[keep], sub.take(np.flatnonzero(keep))
-        if idx.size and self.obstacles:
-            keep = clear_mask(clearances(sub, self.obstacles, self.d_safe), self.d_safe, self.chord)
-            idx, sub = idx[keep], sub.take(np.flatnonzero(keep))
-        if idx.size:
-            if self.objective == "energy":
-                value[idx] = sub.bending_energy
-            elif self.objective == "length":
-                value[idx] = sub.length
-            else:  # "kappa": the least-bent clearing curve, behind an infeasible verdict
-                value[idx] = kappa[idx]
-        return value, kappa
-
-
-def _end_curvature(w: np.ndarray) -> np.ndarray:
-    """max(|kappa(0)|, |kappa(1)|) (1/m) from the Bernstein coefficients of
-    w (rows w0, w1, w2): 4 Im(conj(w0) w1) / |w0|^4, 4 Im(conj(w1) w2) / |w2|^4."""
-    w0, w1, w2 = w[:, 0], w[:, 1], w[:, 2]
-    k_start = 4.0 * np.abs(np.imag(np.conj(w0) * w1)) / np.abs(w0) ** 4
-    k_end = 4.0 * np.abs(np.imag(np.conj(w1) * w2)) / np.abs(w2) ** 4
-    return np.maximum(k_start, k_end)
+    def evaluate(self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None) -> np.ndarray:
+        """Objective values ``(4, N)`` (branch, candidate; inf where
+        infeasible) for magnitudes in metres. The core scores all branches
+        in one pass, cheap tests first (length cap, end curvature, exact max
+        curvature, then clearance); the energy is computed only where
+        feasible. The verdict is :mod:`.verify`'s rule. ``branches``: score
+        only that branch of each candidate (the others are inf)."""
+        cap = self.kappa_max * (1 + KAPPA_RTOL) if self.kappa_max is not None else None
+        length, kappa, clear = _core.pose_pair_grid_scores(
+            self.start, self.goal, k0, k1, self.obstacles, kappa_cap=cap,
+            length_cap=self.max_length if math.isfinite(self.max_length) else None,
+            cutoff=self.d_safe, branches=branches,  # exact below d_safe: all the verdict needs
+        )
+        ok = (length <= self.max_length) & kappa_mask(kappa, self.kappa_max) & np.isfinite(kappa)
+        if self.obstacles:
+            ok &= clear_mask(clear, self.d_safe, self.chord)
+        if self.objective == "length":
+            return np.where(ok, length, np.inf)
+        if self.objective == "kappa":  # the least-bent clearing curve, behind an infeasible verdict
+            return np.where(ok, kappa, np.inf)
+        values = np.full(ok.shape, np.inf)
+        for branch in range(4):
+            idx = np.flatnonzero(ok[branch])
+            if idx.size:
+                n = idx.size
+                b = _core.poses_batch(np.tile(self._s, (n, 1)), np.tile(self._g, (n, 1)), k0[idx], k1[idx], select=branch)
+                values[branch, idx] = b.bending_energy
+        return values
 
 
 def _local_minima(values: np.ndarray) -> np.ndarray:
@@ -115,25 +105,29 @@ def _local_minima(values: np.ndarray) -> np.ndarray:
 
 def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], step: float, bounds, tol: float):
     """Pattern search from each ``(branch, u0, u1, value)`` (u = log k) in
-    8 directions, halving the step on failure until it is below ``tol``."""
+    8 directions, halving the step on failure until it is below ``tol``;
+    after three rounds only the basins within 20 % of the best go on."""
     states = [[b, u0, u1, val, step] for b, u0, u1, val in starts]
     lo, hi = bounds
+    rounds = 0
     while True:
+        rounds += 1
+        if rounds > _KEEP_ALL_ROUNDS:  # basins well above the best cannot win: stop refining them
+            best = min(s[3] for s in states)
+            states = [s for s in states if s[3] <= _DROP_ABOVE * best]
         active = [s for s in states if s[4] >= tol]
         if not active:
             break
-        for branch in sorted({s[0] for s in active}):
-            mine = [s for s in active if s[0] == branch]
-            cand = np.concatenate([np.array([s[1], s[2]]) + s[4] * _DIRECTIONS for s in mine])
-            cand = np.clip(cand, lo, hi)
-            values, _ = problem.evaluate(int(branch), np.exp(cand[:, 0]), np.exp(cand[:, 1]))
-            for n, s in enumerate(mine):
-                part = values[8 * n : 8 * n + 8]
-                j = int(np.argmin(part))
-                if part[j] < s[3]:
-                    s[1], s[2], s[3] = float(cand[8 * n + j, 0]), float(cand[8 * n + j, 1]), float(part[j])
-                else:
-                    s[4] /= 2.0
+        cand = np.clip(np.concatenate([np.array([s[1], s[2]]) + s[4] * _DIRECTIONS for s in active]), lo, hi)
+        branches = np.repeat([int(s[0]) for s in active], len(_DIRECTIONS))
+        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches)
+        for n, s in enumerate(active):
+            part = values[int(s[0]), 8 * n : 8 * n + 8]
+            j = int(np.argmin(part))
+            if part[j] < s[3]:
+                s[1], s[2], s[3] = float(cand[8 * n + j, 0]), float(cand[8 * n + j, 1]), float(part[j])
+            else:
+                s[4] /= 2.0
     best = min(states, key=lambda s: s[3])
     return int(best[0]), best[1], best[2], best[3]
 
@@ -215,9 +209,7 @@ def _solve(problem: _Problem, k_range: tuple[float, float], grid: int, tol: floa
     chord = problem.chord
     factors = np.geomspace(k_range[0], k_range[1], grid)
     k0, k1 = (chord * a.ravel() for a in np.meshgrid(factors, factors, indexing="ij"))
-    values = np.empty((4, grid, grid))
-    for branch in range(4):
-        values[branch] = problem.evaluate(branch, k0, k1)[0].reshape(grid, grid)
+    values = problem.evaluate(k0, k1).reshape(4, grid, grid)
     minima = _local_minima(values)
     if len(minima) == 0:
         return None

@@ -77,7 +77,8 @@ def _insert(
 ) -> tuple[Waypoint | None, int, list[Waypoint]]:
     heading = intermediate_heading(a, b, mode, case)
     if rule == "search":
-        best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, intermediate_heading(a, b, "paper"))
+        table = intermediate_heading(a, b, "paper", case)
+        best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, table)
         return best, 1, [best] if best is not None else []
     return _process(a, b, obstacle, obstacles, kappa_max, d_safe, rule, heading, objective, max_iterations)
 

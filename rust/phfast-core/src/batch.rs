@@ -19,10 +19,16 @@ const MIN_CHUNK: usize = 1024;
 
 /// Maps `f` over `0..n`, in parallel above the threshold.
 pub fn map_indexed<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    if n < PARALLEL_THRESHOLD {
+    map_indexed_with(n, PARALLEL_THRESHOLD, MIN_CHUNK, f)
+}
+
+/// [`map_indexed`] for elements of another weight: parallel from
+/// `threshold` elements on, `min_chunk` elements per rayon task.
+pub fn map_indexed_with<T: Send>(n: usize, threshold: usize, min_chunk: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    if n < threshold {
         (0..n).map(f).collect()
     } else {
-        (0..n).into_par_iter().with_min_len(MIN_CHUNK).map(f).collect()
+        (0..n).into_par_iter().with_min_len(min_chunk.max(1)).map(f).collect()
     }
 }
 
@@ -41,7 +47,7 @@ pub fn fill_chunks<T: Send>(out: &mut [T], stride: usize, f: impl Fn(usize, &mut
 
 /// Collects per-element results; the error of the lowest failing index is
 /// reported (deterministically), prefixed with that index.
-fn collect_first_error<T>(results: Vec<PhResult<T>>) -> PhResult<Vec<T>> {
+pub(crate) fn collect_first_error<T>(results: Vec<PhResult<T>>) -> PhResult<Vec<T>> {
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {
@@ -178,57 +184,68 @@ pub fn clearance_matrix(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f6
 }
 
 /// Per curve, the nearest obstacle and its clearance (`None` without
-/// obstacles). Obstacles are visited in order of their bounding-box
-/// distance and the search stops once that bound exceeds the best found.
+/// obstacles): [`min_clearance_of`] for each curve.
+pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Option<(usize, Clearance)>> {
+    let boxes = shape_boxes(shapes);
+    map_indexed(curves.len(), |i| min_clearance_of(&curves[i], shapes, &boxes, cutoff))
+}
+
+/// The bounding boxes of `shapes`, as [`min_clearance_of`] takes them.
+pub fn shape_boxes(shapes: &[Shape]) -> Vec<Aabb> {
+    shapes.iter().map(|s| s.aabb()).collect()
+}
+
+/// The nearest obstacle to one curve and its clearance (`None` without
+/// obstacles); `boxes[j]` is `shapes[j].aabb()` (see [`shape_boxes`]).
+/// Obstacles are visited in order of their bounding-box distance and the
+/// search stops once that bound exceeds the best found.
 ///
 /// With `cutoff`, distances above `cutoff` may be reported as lower bounds
 /// (box distances, or the distance between the convex hulls of the curve's
 /// control points and of the obstacle), which skips the root solves:
 /// feasibility tests against a safety distance only need `cutoff = d_safe`.
-pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Option<(usize, Clearance)>> {
-    let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
-    map_indexed(curves.len(), |i| {
-        let cb = Aabb::of_points(&curves[i].control_points());
-        let lbs: Vec<f64> = boxes.iter().map(|b| cb.distance(b)).collect();
-        // Only obstacles whose box is no farther than the exact clearance of
-        // the nearest box can hold the minimum: sort just those.
-        let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
-        let bound = match (nearest, cutoff) {
-            (Some(j), Some(c)) if lbs[j] > c => lbs[j],
-            (Some(j), Some(c)) => clearance::clearance_up_to(&curves[i], &shapes[j], c).distance,
-            (Some(j), None) => clearance::clearance(&curves[i], &shapes[j]).distance,
-            (None, _) => f64::INFINITY,
+pub fn min_clearance_of(curve: &PlanarPH, shapes: &[Shape], boxes: &[Aabb], cutoff: Option<f64>) -> Option<(usize, Clearance)> {
+    debug_assert_eq!(shapes.len(), boxes.len());
+    let cb = Aabb::of_points(&curve.control_points());
+    let lbs: Vec<f64> = boxes.iter().map(|b| cb.distance(b)).collect();
+    // Only obstacles whose box is no farther than the exact clearance of
+    // the nearest box can hold the minimum: sort just those.
+    let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
+    let bound = match (nearest, cutoff) {
+        (Some(j), Some(c)) if lbs[j] > c => lbs[j],
+        (Some(j), Some(c)) => clearance::clearance_up_to(curve, &shapes[j], c).distance,
+        (Some(j), None) => clearance::clearance(curve, &shapes[j]).distance,
+        (None, _) => f64::INFINITY,
+    };
+    let mut order: Vec<(f64, usize)> =
+        lbs.iter().enumerate().filter(|(_, lb)| **lb <= bound).map(|(j, lb)| (*lb, j)).collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
+        if lb > c {
+            let p = curve.point(0.0);
+            return Some((j, Clearance { distance: lb, t: 0.0, point: p, intersects: false }));
+        }
+    }
+    let mut best: Option<(usize, Clearance)> = None;
+    for (lb, j) in order {
+        if let Some((_, b)) = &best {
+            if lb > b.distance || b.intersects {
+                break;
+            }
+        }
+        let c = match cutoff {
+            Some(cut) => clearance::clearance_up_to(curve, &shapes[j], cut),
+            None => clearance::clearance(curve, &shapes[j]),
         };
-        let mut order: Vec<(f64, usize)> =
-            lbs.iter().enumerate().filter(|(_, lb)| **lb <= bound).map(|(j, lb)| (*lb, j)).collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
-            if lb > c {
-                let p = curves[i].point(0.0);
-                return Some((j, Clearance { distance: lb, t: 0.0, point: p, intersects: false }));
-            }
+        let better = match &best {
+            None => true,
+            Some((bj, b)) => c.distance < b.distance || (c.distance == b.distance && j < *bj),
+        };
+        if better {
+            best = Some((j, c));
         }
-        let mut best: Option<(usize, Clearance)> = None;
-        for (lb, j) in order {
-            if let Some((_, b)) = &best {
-                if lb > b.distance || b.intersects {
-                    break;
-                }
-            }
-            let c = match cutoff {
-                Some(cut) => clearance::clearance_up_to(&curves[i], &shapes[j], cut),
-                None => clearance::clearance(&curves[i], &shapes[j]),
-            };
-            let better = match &best {
-                None => true,
-                Some((bj, b)) => c.distance < b.distance || (c.distance == b.distance && j < *bj),
-            };
-            if better {
-                best = Some((j, c));
-            }
-        }
-        best
-    })
+    }
+    best
 }
 
 #[cfg(test)]

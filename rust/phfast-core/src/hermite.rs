@@ -201,11 +201,19 @@ pub fn hermite_select(p0: C, p5: C, d0: C, d1: C, sel: Select) -> PhResult<Plana
 /// The good PH quintic between two poses with end derivative magnitudes
 /// `k0, k1` (m per unit parameter; `None` = the chord length).
 pub fn from_poses(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64>, sel: Select) -> PhResult<PlanarPH> {
+    let all = from_poses_all(start, goal, k0, k1)?;
+    Ok(all[select_index(&all, sel)])
+}
+
+/// The four interpolants between two poses (in `hermite_all`'s order), with
+/// end derivative magnitudes `k0, k1` (`None` = the chord length):
+/// `from_poses(.., Select::Branch(b))` is element `b`.
+pub fn from_poses_all(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64>) -> PhResult<[PlanarPH; 4]> {
     let (p0, p5) = (start.position(), goal.position());
     let chord = (p5 - p0).norm_sqr().sqrt();
     let k0 = tangent_magnitude("k0", k0, chord)?;
     let k1 = tangent_magnitude("k1", k1, chord)?;
-    hermite_select(p0, p5, start.direction() * k0, goal.direction() * k1, sel)
+    hermite_all(p0, p5, start.direction() * k0, goal.direction() * k1)
 }
 
 fn tangent_magnitude(name: &str, k: Option<f64>, chord: f64) -> PhResult<f64> {

@@ -11,6 +11,7 @@
 pub mod batch;
 pub mod clearance;
 pub mod geometry;
+pub mod grid;
 pub mod complex;
 pub mod error;
 pub mod hermite;
@@ -22,7 +23,8 @@ pub mod quintic;
 pub mod separation;
 
 pub use error::{PhError, PhResult};
-pub use hermite::{from_poses, hermite_all, hermite_select, Pose, Select};
+pub use grid::{pose_pair_grid_scores, GridScores};
+pub use hermite::{from_poses, from_poses_all, hermite_all, hermite_select, Pose, Select};
 pub use nalgebra::Complex;
 pub use quintic::PlanarPH;
 

@@ -246,6 +246,18 @@ impl PlanarPH {
         max_abs_curvature(&self.w, &der)
     }
 
+    /// `max(|kappa(0)|, |kappa(1)|)` (1/m), the curvature at the two ends in
+    /// closed form: a cheap lower bound of [`max_curvature`](Self::max_curvature)
+    /// (the very values it starts from, so never above it).
+    pub fn end_curvature(&self) -> f64 {
+        let (k0, k1) = end_abs_curvatures(&self.w);
+        if k1 > k0 {
+            k1
+        } else {
+            k0
+        }
+    }
+
     /// True when the tangent direction never changes (all `w_k` on one line
     /// through the origin): zero curvature wherever the speed is non-zero.
     pub fn is_straight(&self) -> bool {
@@ -468,6 +480,14 @@ fn param_at_length_guess(d: &[f64; 5], total: f64, s: f64, guess: f64) -> f64 {
     t
 }
 
+/// `(|kappa(0)|, |kappa(1)|)`: in closed form `4 |Im(conj(w0) w1)| / |w0|^4`
+/// and `4 |Im(conj(w1) w2)| / |w2|^4`, evaluated by [`curvature_at`] (with
+/// its power-of-two scaling against under/overflow).
+#[inline]
+fn end_abs_curvatures(w: &[C; 3]) -> (f64, f64) {
+    (curvature_at(w, 0.0).abs(), curvature_at(w, 1.0).abs())
+}
+
 fn max_abs_curvature(w: &[C; 3], der: &Derived) -> (f64, f64) {
     let n = der.n;
     let d = der.d;
@@ -485,8 +505,8 @@ fn max_abs_curvature(w: &[C; 3], der: &Derived) -> (f64, f64) {
             m[i + j] -= 2.0 * a * b;
         }
     }
-    let mut best = (curvature_at(w, 0.0).abs(), 0.0);
-    let k1 = curvature_at(w, 1.0).abs();
+    let (k0, k1) = end_abs_curvatures(w);
+    let mut best = (k0, 0.0);
     if k1 > best.0 {
         best = (k1, 1.0);
     }

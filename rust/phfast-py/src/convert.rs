@@ -60,6 +60,20 @@ pub fn opt_real(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<f
     }
 }
 
+/// An optional upper bound: None is `+inf`; otherwise a real number
+/// `>= 0`, `+inf` allowed (no bound), NaN refused.
+pub fn opt_cap(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<f64> {
+    let v = match obj {
+        None => return Ok(f64::INFINITY),
+        Some(o) if o.is_none() => return Ok(f64::INFINITY),
+        Some(o) => real_any(o, name)?,
+    };
+    if v.is_nan() || v < 0.0 {
+        return Err(invalid_input(format!("{name} must be >= 0 (or inf, or None for no bound), got {v}")));
+    }
+    Ok(v)
+}
+
 /// A point or vector: an `(x, y)` sequence, a length-2 array, or a complex.
 pub fn point(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<C> {
     if let Ok(z) = obj.cast::<PyComplex>() {

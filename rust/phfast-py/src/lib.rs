@@ -5,6 +5,7 @@
 mod batch;
 mod convert;
 mod errors;
+mod grid;
 mod params;
 mod path;
 mod pose;
@@ -35,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(queries::timed_separation, m)?)?;
     m.add_function(wrap_pyfunction!(queries::separation_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(queries::moving_clearance, m)?)?;
+    m.add_function(wrap_pyfunction!(grid::pose_pair_grid_scores, m)?)?;
     m.add("PARALLEL_THRESHOLD", phfast_core::batch::PARALLEL_THRESHOLD)?;
     Ok(())
 }

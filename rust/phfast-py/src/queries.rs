@@ -46,7 +46,7 @@ fn tolerance(tol: Option<f64>, scale: f64, name: &str) -> PyResult<f64> {
     }
 }
 
-fn cutoff_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+pub(crate) fn cutoff_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
     match convert::opt_real(obj, "cutoff")? {
         Some(c) if c < 0.0 => Err(invalid_input(format!("cutoff must be >= 0, got {c}"))),
         c => Ok(c),
