@@ -129,7 +129,7 @@ def test_plan_plot(capsys, tmp_path):
 
 
 def test_plan_without_plotting_module_says_how_to_get_it(capsys, monkeypatch, tmp_path):
-    monkeypatch.setitem(sys.modules, "phfast.plotting", None)  # import raises ImportError
+    monkeypatch.setitem(sys.modules, "phfast.plots", None)  # import raises ImportError
     import importlib.util
 
     real = importlib.util.find_spec
@@ -233,12 +233,14 @@ def test_sweep(capsys, tmp_path):
     out_dir = tmp_path / "sw"
     code, out, err = run(capsys, "sweep", PAPER, "--step", "90", "--goal-range", "30", "60", "--out", str(out_dir))
     assert code == 0, err
-    assert "| method |" in out and "| baseline |" in out and "| paper rule |" in out and "| waypoint (auto) |" in out
+    assert "| method |" in out and "| baseline |" in out and "| paper rule |" in out and "| waypoint, auto rule |" in out
     assert "4 start x 1 goal headings = 4 pairs" in err
     assert "4/4" in err  # the progress bar
     with open(out_dir / "sweep_summary.csv") as f:
         rows = list(csv.DictReader(f))
-    assert [r["method"] for r in rows] == ["curvature", "waypoint"]
+    methods = ["baseline", "paper rule", "waypoint, auto rule"]
+    assert [r["method"] for r in rows] == [m for m in methods for _ in range(2)]
+    assert [r["feasible if"] for r in rows] == ["any length", "L <= 1.25 L_free"] * 3
     assert all(r["pairs"] == "4" for r in rows)
     with open(out_dir / "sweep_pairs.csv") as f:
         pairs = list(csv.DictReader(f))
@@ -246,8 +248,10 @@ def test_sweep(capsys, tmp_path):
     # The waypoint method's numbers match a direct plan of the same pair.
     sc = load_scenario(PAPER).with_headings(90, 30)
     r = phfast.plan_waypoint(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe)
-    assert pairs[1]["feasible_waypoint"] == str(r.feasible)
-    assert float(pairs[1]["energy_waypoint"]) == pytest.approx(r.bending_energy, rel=1e-9)
+    assert pairs[1]["feasible_waypoint, auto rule"] == str(r.feasible)
+    assert float(pairs[1]["energy_waypoint, auto rule"]) == pytest.approx(r.bending_energy, rel=1e-9)
+    capped = r.feasible and r.length <= 1.25 * phfast.free_length(sc.start, sc.goal, sc.kappa_max) * (1 + 1e-9)
+    assert pairs[1]["feasible_capped_waypoint, auto rule"] == str(capped)
 
 
 # ---------------------------------------------------------------------------
@@ -278,7 +282,7 @@ def test_paper_quick_without_plotting(capsys, monkeypatch, tmp_path):
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec", lambda n, *a: None if n == "matplotlib" else real(n, *a))
     try:
-        from phfast import plotting
+        from phfast import plots as plotting
     except ImportError:
         pass
     else:

@@ -22,6 +22,9 @@ __all__ = [
     "as_pose",
     "check_bounds",
     "check_choice",
+    "check_flag",
+    "check_grid",
+    "MAX_GRID",
     "check_count",
     "check_k_range",
     "check_positive",
@@ -86,6 +89,25 @@ def check_count(value: Any, name: str, minimum: int = 0, *, allow_none: bool = F
     if int(value) < minimum:
         raise InvalidInputError(f"{name} must be >= {minimum}, got {value!r}")
     return int(value)
+
+
+def check_flag(value: Any, name: str) -> bool:
+    """True or False (numpy booleans too), nothing else."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+#: The largest magnitude grid of the baseline (4 x grid^2 curves are scored).
+MAX_GRID = 2000
+
+
+def check_grid(value: Any) -> int:
+    """A grid size: a whole number in [2, MAX_GRID]."""
+    n = int(check_count(value, "grid", 2) or 0)
+    if n > MAX_GRID:
+        raise InvalidInputError(f"grid must be <= {MAX_GRID} (4 x grid^2 curves), got {value!r}")
+    return n
 
 
 def check_choice(value: Any, name: str, choices: Sequence[str]) -> str:

@@ -129,6 +129,8 @@ def classify(start: Pose | Sequence[float], goal: Pose | Sequence[float], mode: 
     ``Pose`` or ``(x, y, heading)``, radians) in the frame ``mode``."""
     start, goal = args.as_pose(start, "start"), args.as_pose(goal, "goal")
     args.check_choice(mode, "mode", ("paper", "chord"))
+    if mode == "chord" and start.distance_to(goal) == 0.0:
+        raise InvalidInputError(f"start and goal positions coincide: the chord frame is undefined ({start.position})")
     rot = frame_rotation(start, goal, mode)
     qs, qf = quadrant(start.heading + rot), quadrant(goal.heading + rot)
     letter = _PAIR_TO_CASE[(min(qs, qf), max(qs, qf))]

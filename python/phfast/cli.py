@@ -141,12 +141,12 @@ def _plotting():
 
     if importlib.util.find_spec("matplotlib") is None:
         return None, f"matplotlib is not installed: {PLOT_HINT}"
-    if importlib.util.find_spec(f"{__package__}.plotting") is None:
-        return None, "this installation of phfast has no plotting module (phfast.plotting)"
+    if importlib.util.find_spec(f"{__package__}.plots") is None:
+        return None, "this installation of phfast has no plotting package (phfast.plots)"
     try:
-        from . import plotting
+        from . import plots as plotting
     except Exception as e:  # ImportError, or a broken module
-        return None, f"phfast.plotting cannot be imported ({type(e).__name__}: {e})"
+        return None, f"phfast.plots cannot be imported ({type(e).__name__}: {e})"
     try:
         ok = plotting.available()
     except Exception as e:  # a broken plotting backend counts as unavailable

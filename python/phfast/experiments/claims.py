@@ -89,7 +89,12 @@ def claim_rows(
     return rows
 
 
-def band_row(res: SweepResult, definition: str, baseline: str = "baseline", proposed: tuple[str, ...] = ("paper rule", "waypoint (auto)")) -> dict[str, Any]:
+def band_row(
+    res: SweepResult,
+    definition: str,
+    baseline: str = "baseline",
+    proposed: tuple[str, ...] = ("paper rule", "waypoint, auto rule"),
+) -> dict[str, Any]:
     """Claim 3 on a first-quadrant sweep under one definition."""
     inside = band_mask(res)
     (s0, s1), (g0, g1) = PAPER_BAND

@@ -87,7 +87,7 @@ def run_paper(
     _save(bands, out, "band_check")
     premise = [case_premise_row(sw_full, d) for d in DEFINITIONS]
     _save(premise, out, "case_premise")
-    lengths = [like_with_like(sw, "baseline", "waypoint (auto)", d) | {"grid": g}
+    lengths = [like_with_like(sw, "baseline", "waypoint, auto rule", d) | {"grid": g}
                for g, sw in (("full circle", sw_full), ("first quadrant", sw_q1)) for d in DEFINITIONS]
     _save(lengths, out, "lengths_like_with_like")
     _save_sweep(sw_full, out, "full")
@@ -105,7 +105,7 @@ def run_paper(
     except ImportError:  # matplotlib missing
         plots = None  # type: ignore[assignment]
     if plots is not None and plots.available():
-        figures = plots.paper_figures(out, sc, results, place_results, sw_full, sw_q1, sens)
+        figures = plots.paper_figures(out, sc, results, place_results, sw_full, sw_q1, sens, dict(placements()))
     else:
         log("matplotlib is not installed: tables written, no figures. Install figures with: pip install 'phfast[plot]'")
     seconds = sw_full.seconds + sw_q1.seconds

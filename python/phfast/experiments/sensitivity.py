@@ -55,6 +55,6 @@ def sensitivity(
                 row[f"Q1 baseline outside ({d})"] = band["outside"]
                 row[f"claim 3 band ({d})"] = band["band verdict"]
                 row[f"Q1 paper rule ({d})"] = band["paper rule: all angles"]
-                row[f"Q1 auto ({d})"] = band["waypoint (auto): all angles"]
+                row[f"Q1 auto ({d})"] = band["waypoint, auto rule: all angles"]
             rows.append(row)
     return rows

@@ -28,7 +28,7 @@ Progress = Callable[[int, int], None]
 SWEEP_METHODS: dict[str, dict[str, Any]] = {
     "baseline": {"method": "curvature", "objective": "length", "tol": 1e-2, "explain": False},
     "paper rule": {"method": "waypoint", "rule": "paper"},
-    "waypoint (auto)": {"method": "waypoint", "rule": "auto"},
+    "waypoint, auto rule": {"method": "waypoint", "rule": "auto"},
 }
 
 #: A derived column: the paper's procedure, curvature manipulation for the

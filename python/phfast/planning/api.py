@@ -42,15 +42,15 @@ def _check_options(options: dict[str, Any]) -> None:
         elif key == "max_waypoints":
             v.check_count(val, key, 0, allow_none=True)
         elif key == "grid":
-            v.check_count(val, key, 2)
+            v.check_grid(val)
         elif key == "k_range":
             v.check_k_range(val)
         elif key in ("tol", "max_length"):
             v.check_positive(val, key, allow_none=key == "max_length")
         elif key == "max_length_ratio":
             v.check_positive(val, key, allow_none=True)
-        elif key in ("refine", "explain") and not isinstance(val, bool):
-            raise TypeError(f"{key} must be True or False, got {val!r}")
+        elif key in ("refine", "explain"):
+            v.check_flag(val, key)
 
 
 def plan(

@@ -4,15 +4,24 @@ between the fixed poses whose free parameters (the tangent magnitudes
 minimise ``objective`` subject to *both* constraints, clearance >= d_safe
 and max |kappa| <= kappa_max (and, optionally, length <= a cap).
 
-The solver: a log-spaced grid of ``grid x grid`` magnitudes over ``k_range``
-(multiples of the chord, default [0.05, 12]) on each of the four branches;
-curvature first, clearance only where the bound holds; every feasible basin
-(each local minimum of the objective over the grid's feasible cells, 8
-neighbours, per branch) refined by a pattern search in (log k0, log k1)
-that keeps both constraints, down to a step of ``tol`` (relative change of
-k); the best refined point wins. A tiny feasible island narrower than a grid
-cell can be missed; the tests compare the solver with a brute-force grid of
-300 x 300 per branch on 24 scenes (feasibility equal, objective within 1 %).
+The solver, in (log k0, log k1) over ``k_range`` (multiples of the chord,
+default [0.05, 12]) and all four branches:
+
+1. a ``grid x grid`` log-spaced grid (default 64), scored by the core in one
+   pass per call (length cap, end curvature, exact max curvature, then
+   clearance, then the objective where feasible);
+2. two finer passes, each 4 x finer over one step around the most promising
+   points so far (the best feasible within 10 % of the best, and the least
+   violating infeasible ones): feasible bands and islands thinner than a
+   grid cell show up there;
+3. window searches (9 x 9 points, recentred on every better point, shrunk
+   by 3 when none is found) from the best distinct points, down to a step of
+   ``tol`` (relative change of k, default 1e-3).
+
+The best point wins. Feasible iff a feasible point is found: an island
+thinner than the finest pass around no promising point can be missed. The
+tests compare the solver with a brute-force grid of 300 x 300 per branch on
+36 scenes (feasibility equal, objective within 1 %).
 """
 
 from __future__ import annotations
@@ -37,13 +46,12 @@ from .verify import KAPPA_RTOL, blocked_end, clear_mask, kappa_mask
 __all__ = ["plan_curvature", "free_length", "DEFAULT_K_RANGE", "DEFAULT_GRID"]
 
 DEFAULT_K_RANGE = (0.05, 12.0)
-DEFAULT_GRID = 48
-DEFAULT_TOL = 1e-4
-_MAX_BASINS = 8
-# After this many rounds of refinement, basins whose value exceeds the best's
-# by this factor are dropped (a refinement moves within about a grid cell).
-_KEEP_ALL_ROUNDS, _DROP_ABOVE = 3, 1.2
-_DIRECTIONS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)], float)
+DEFAULT_GRID = 64
+DEFAULT_TOL = 1e-3
+# The refinement: _WINDOWS windows of (2 _HALF + 1)^2 points, at most
+# _MAX_MOVES moves along a band; basins above _DROP_ABOVE x the best stop.
+_HALF, _MAX_MOVES, _DROP_ABOVE, _WINDOWS = 4, 40, 1.2, 3
+_FINE, _LEVELS, _NEAR, _SEEDS = 4, 2, 0.1, 6  # the finer passes: subdivision, levels, seeding
 
 
 class _Problem:
@@ -58,13 +66,16 @@ class _Problem:
         self._s = np.array([start.x, start.y, start.heading])
         self._g = np.array([goal.x, goal.y, goal.heading])
 
-    def evaluate(self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None) -> np.ndarray:
-        """Objective values ``(4, N)`` (branch, candidate; inf where
-        infeasible) for magnitudes in metres. The core scores all branches
-        in one pass, cheap tests first (length cap, end curvature, exact max
-        curvature, then clearance); the energy is computed only where
-        feasible. The verdict is :mod:`.verify`'s rule. ``branches``: score
-        only that branch of each candidate (the others are inf)."""
+    def evaluate(self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Objective values and constraint violations, each ``(4, N)``
+        (branch, candidate), for magnitudes in metres: the value is inf where
+        infeasible, the violation 0 where feasible and otherwise the summed
+        relative excess of length, curvature and clearance (a clearance not
+        computed counts 0: optimistic, it only seeds the search). The core
+        scores all branches in one pass, cheap tests first (length cap, end
+        curvature, exact max curvature, then clearance); the energy is
+        computed only where feasible. The verdict is :mod:`.verify`'s rule.
+        ``branches``: score only that branch of each candidate."""
         cap = self.kappa_max * (1 + KAPPA_RTOL) if self.kappa_max is not None else None
         length, kappa, clear = _core.pose_pair_grid_scores(
             self.start, self.goal, k0, k1, self.obstacles, kappa_cap=cap,
@@ -74,10 +85,19 @@ class _Problem:
         ok = (length <= self.max_length) & kappa_mask(kappa, self.kappa_max) & np.isfinite(kappa)
         if self.obstacles:
             ok &= clear_mask(clear, self.d_safe, self.chord)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            viol = np.where(np.isfinite(length), np.maximum(length / self.max_length - 1.0, 0.0), np.inf)
+            if self.kappa_max is not None:
+                viol = viol + np.maximum(np.where(np.isfinite(kappa), kappa, 0.0) / self.kappa_max - 1.0, 0.0)
+            if self.obstacles:
+                known = np.isfinite(clear)
+                short = np.maximum(self.d_safe - clear, 0.0) / max(self.d_safe, 1e-9 * self.chord) + (clear <= 0.0)
+                viol = viol + np.where(known, short, 0.0)
+        viol = np.where(ok, 0.0, np.maximum(viol, 1e-300))
         if self.objective == "length":
-            return np.where(ok, length, np.inf)
+            return np.where(ok, length, np.inf), viol
         if self.objective == "kappa":  # the least-bent clearing curve, behind an infeasible verdict
-            return np.where(ok, kappa, np.inf)
+            return np.where(ok, kappa, np.inf), viol
         values = np.full(ok.shape, np.inf)
         for branch in range(4):
             idx = np.flatnonzero(ok[branch])
@@ -85,7 +105,7 @@ class _Problem:
                 n = idx.size
                 b = _core.poses_batch(np.tile(self._s, (n, 1)), np.tile(self._g, (n, 1)), k0[idx], k1[idx], select=branch)
                 values[branch, idx] = b.bending_energy
-        return values
+        return values, viol
 
 
 def _local_minima(values: np.ndarray) -> np.ndarray:
@@ -103,36 +123,42 @@ def _local_minima(values: np.ndarray) -> np.ndarray:
     return cells[order]
 
 
-def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], step: float, bounds, tol: float):
-    """Pattern search from each ``(branch, u0, u1, value)`` (u = log k) in
-    8 directions, halving the step on failure until it is below ``tol``;
-    after three rounds only the basins within 20 % of the best go on."""
-    states = [[b, u0, u1, val, step] for b, u0, u1, val in starts]
+def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], cell: float, bounds, tol: float):
+    """A moving, zooming window search from each ``(branch, u0, u1, value)``
+    (u = log k): a 9 x 9 window of step ``cell`` recentred on every better
+    point it finds (so it follows thin, curved feasible bands), shrunk by 3
+    when it finds none, until the step is below ``tol``. Only the basins
+    within 20 % of the best go on."""
+    offsets = np.array([(a, b) for a in range(-_HALF, _HALF + 1) for b in range(-_HALF, _HALF + 1)], float)
+    states = [[b, u0, u1, val, cell, 0] for b, u0, u1, val in starts]  # ..., step, moves
     lo, hi = bounds
-    rounds = 0
     while True:
-        rounds += 1
-        if rounds > _KEEP_ALL_ROUNDS:  # basins well above the best cannot win: stop refining them
-            best = min(s[3] for s in states)
-            states = [s for s in states if s[3] <= _DROP_ABOVE * best]
+        lowest = min(s[3] for s in states)  # basins well above the best cannot win
+        if math.isfinite(lowest):
+            states = [s for s in states if s[3] <= _DROP_ABOVE * lowest or s[5] == 0]
         active = [s for s in states if s[4] >= tol]
         if not active:
             break
-        cand = np.clip(np.concatenate([np.array([s[1], s[2]]) + s[4] * _DIRECTIONS for s in active]), lo, hi)
-        branches = np.repeat([int(s[0]) for s in active], len(_DIRECTIONS))
-        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches)
+        m = len(offsets)
+        cand = np.clip(np.concatenate([np.array([s[1], s[2]]) + s[4] * offsets for s in active]), lo, hi)
+        branches = np.repeat([int(s[0]) for s in active], m)
+        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches)[0]
         for n, s in enumerate(active):
-            part = values[int(s[0]), 8 * n : 8 * n + 8]
+            part = values[int(s[0]), m * n : m * (n + 1)]
             j = int(np.argmin(part))
-            if part[j] < s[3]:
-                s[1], s[2], s[3] = float(cand[8 * n + j, 0]), float(cand[8 * n + j, 1]), float(part[j])
+            moved = part[j] < s[3]
+            if moved:
+                s[1], s[2], s[3] = float(cand[m * n + j, 0]), float(cand[m * n + j, 1]), float(part[j])
+            if moved and s[5] < _MAX_MOVES:
+                s[5] += 1  # recentre on the better point (follows a band), same step
             else:
-                s[4] /= 2.0
-    best = min(states, key=lambda s: s[3])
-    return int(best[0]), best[1], best[2], best[3]
+                s[4] /= 3.0
+    winner = min(states, key=lambda s: s[3])
+    return int(winner[0]), winner[1], winner[2], winner[3]
 
 
-def _validate(start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode):
+def _validate(start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode,
+              refine, explain):
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     if s.distance_to(g) == 0.0:
         raise InvalidInputError(f"start and goal positions coincide: {s.position}")
@@ -140,10 +166,10 @@ def _validate(start, goal, obstacles, kappa_max, d_safe, objective, k_range, gri
     v.check_choice(objective, "objective", ("energy", "length"))
     v.check_choice(mode, "mode", ("paper", "chord"))
     kr = v.check_k_range(k_range)
-    n = v.check_count(grid, "grid", 2)
-    if n is not None and n > 2000:
-        raise InvalidInputError(f"grid must be <= 2000 (4 x grid^2 curves), got {grid!r}")
+    n = v.check_grid(grid)
     t = v.check_positive(tol, "tol")
+    v.check_flag(refine, "refine")
+    v.check_flag(explain, "explain")
     ratio = v.check_positive(max_length_ratio, "max_length_ratio", allow_none=True)
     if ratio is not None and ratio < 1.0:
         raise InvalidInputError(f"max_length_ratio must be >= 1, got {max_length_ratio!r}")
@@ -178,7 +204,7 @@ def plan_curvature(
     result explains itself with the least-bent clearing curve (its path is
     that curve); ``explain=False`` skips that search (faster, for sweeps)."""
     s, g, obs, kappa_max, d_safe, k_range, grid, tol, ratio = _validate(
-        start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode
+        start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode, refine, explain
     )
     case = case or classify(s, g, mode)
     chord = s.distance_to(g)
@@ -204,22 +230,85 @@ def plan_curvature(
 
 
 def _solve(problem: _Problem, k_range: tuple[float, float], grid: int, tol: float | None):
-    """The grid, its feasible basins, each refined (``tol`` None: not):
-    ``(branch, log k0, log k1, value)`` of the best, or None."""
+    """The coarse grid, then (``tol`` given) two finer passes around its most
+    promising points, then window searches from the best: ``(branch, log k0,
+    log k1, value)`` of the best feasible point, or None."""
     chord = problem.chord
     factors = np.geomspace(k_range[0], k_range[1], grid)
     k0, k1 = (chord * a.ravel() for a in np.meshgrid(factors, factors, indexing="ij"))
-    values = problem.evaluate(k0, k1).reshape(4, grid, grid)
-    minima = _local_minima(values)
-    if len(minima) == 0:
-        return None
-    starts = [(int(b), math.log(k0[i * grid + j]), math.log(k1[i * grid + j]), float(values[b, i, j]))
-              for b, i, j in minima[:_MAX_BASINS]]
+    values, viol = problem.evaluate(k0, k1)
+    pts = _Points(np.repeat(np.arange(4), k0.size), np.tile(np.log(k0), 4), np.tile(np.log(k1), 4),
+                  values.ravel(), viol.ravel())
     if tol is None:
-        return starts[0]
-    step = math.log(factors[1] / factors[0])
+        minima = _local_minima(values.reshape(4, grid, grid))
+        if len(minima) == 0:
+            return None
+        b, i, j = minima[0]
+        return int(b), math.log(k0[i * grid + j]), math.log(k1[i * grid + j]), float(values[b, i * grid + j])
+    cell = math.log(factors[1] / factors[0])
     bounds = (math.log(chord * k_range[0]), math.log(chord * k_range[1]))
-    return _refine(problem, starts, step / 2, bounds, tol)
+    step = cell
+    for _ in range(_LEVELS):
+        pts = pts.concat(_finer(problem, pts, step, bounds))
+        step /= _FINE
+    starts = pts.starts(_WINDOWS, 4 * step)
+    if not starts:
+        return None
+    best = _refine(problem, starts, step, bounds, tol)
+    return best if math.isfinite(best[3]) else None
+
+
+class _Points:
+    """Evaluated candidates: branch, log k0, log k1, value, violation."""
+
+    def __init__(self, b: np.ndarray, u0: np.ndarray, u1: np.ndarray, val: np.ndarray, viol: np.ndarray) -> None:
+        self.b, self.u0, self.u1, self.val, self.viol = b, u0, u1, val, viol
+
+    def concat(self, other: _Points) -> _Points:
+        return _Points(*(np.concatenate([x, y]) for x, y in zip(self.fields(), other.fields())))
+
+    def fields(self) -> tuple[np.ndarray, ...]:
+        return self.b, self.u0, self.u1, self.val, self.viol
+
+    def seeds(self) -> np.ndarray:
+        """The most promising points: the best feasible (within 10 % of the
+        best value) and the least violating infeasible ones (violation
+        below :data:`_NEAR`), at most :data:`_SEEDS` of each."""
+        feas = np.flatnonzero(np.isfinite(self.val))
+        feas = feas[self.val[feas] <= 1.1 * self.val[feas].min()] if feas.size else feas
+        feas = feas[np.argsort(self.val[feas], kind="stable")][:_SEEDS]
+        near = np.flatnonzero(~np.isfinite(self.val) & (self.viol <= _NEAR))
+        near = near[np.argsort(self.viol[near], kind="stable")][:_SEEDS]
+        return np.concatenate([feas, near])
+
+    def starts(self, n: int, apart: float) -> list[tuple[int, float, float, float]]:
+        """The best ``n`` feasible points, then the ``n`` least violating
+        infeasible ones (a window from there finds the feasible points of a
+        band the grids only grazed), each at least ``apart`` from the others."""
+        out: list[tuple[int, float, float, float]] = []
+        for order, limit in ((np.argsort(self.val, kind="stable"), n), (np.argsort(self.viol, kind="stable"), 2 * n)):
+            for k in order:
+                if len(out) == limit or self.viol[k] > _NEAR:
+                    break
+                if all(b != self.b[k] or max(abs(a0 - self.u0[k]), abs(a1 - self.u1[k])) > apart
+                       for b, a0, a1, _ in out):
+                    out.append((int(self.b[k]), float(self.u0[k]), float(self.u1[k]), float(self.val[k])))
+        return out
+
+
+def _finer(problem: _Problem, pts: _Points, step: float, bounds) -> _Points:
+    """Around each seed, a grid :data:`_FINE` times finer than ``step``
+    spanning one step either way, on the seed's branch: thin feasible bands
+    and islands between coarse points show up there."""
+    seeds = pts.seeds()
+    offs = np.arange(-_FINE, _FINE + 1) * (step / _FINE)
+    d0, d1 = (a.ravel() for a in np.meshgrid(offs, offs, indexing="ij"))
+    u0 = np.clip((pts.u0[seeds, None] + d0).ravel(), *bounds)
+    u1 = np.clip((pts.u1[seeds, None] + d1).ravel(), *bounds)
+    b = np.repeat(pts.b[seeds], len(d0))
+    values, viol = problem.evaluate(np.exp(u0), np.exp(u1), b)
+    cols = np.arange(len(b))
+    return _Points(b, u0, u1, values[b, cols], viol[b, cols])
 
 
 def _infeasible(problem: _Problem, k_range, grid, stages, case, cap) -> PlanResult:
@@ -262,4 +351,4 @@ def free_length(
     ``kappa_max``. The reference length of the capped definition of feasible."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     k, _ = v.check_bounds(kappa_max, 0.0)
-    return _free_length(s, g, k, v.check_k_range(k_range), int(v.check_count(grid, "grid", 2) or DEFAULT_GRID))
+    return _free_length(s, g, k, v.check_k_range(k_range), v.check_grid(grid))

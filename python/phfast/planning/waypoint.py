@@ -146,7 +146,7 @@ def plan_waypoint(
     the iterative process per waypoint; ``max_waypoints`` (default twice the
     obstacles) the waypoints. ``case``: the pair's case when the caller has
     classified it already."""
-    rule = rule or DEFAULT_RULE
+    rule = DEFAULT_RULE if rule is None else rule
     s, g, obs, kappa_max, d_safe, max_iterations, max_wp = _validate(
         start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints
     )
