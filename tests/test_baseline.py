@@ -506,15 +506,15 @@ def _least_clearing_kappa(s, cap) -> float:
 
 @pytest.mark.parametrize("name", [n for n in SCENES if "infeasible" in n or n in ("paper-k0.1-length-cap",)])
 def test_infeasible_explanation_agrees_with_brute_force(name):
-    """'every ... that clears has max curvature >= X': brute force finds no
-    clearing curve bent less than X (up to 1 %), and X > kappa_max."""
+    """'the least-bent ... that clears ... has max curvature X': brute force
+    finds no clearing curve bent less than X (up to 1 %), and X > kappa_max."""
     import re
 
     s = SCENES[name]
     r, brute, cap = scene_outcome(name)
     assert brute is None and not r.feasible
     least = _least_clearing_kappa(s, cap)
-    m = re.search(r"max curvature >= ([0-9.eE+-]+) 1/m > kappa_max", r.reason)
+    m = re.search(r"has max curvature ([0-9.eE+-]+) 1/m > kappa_max", r.reason)
     if m is None:
         assert "keeps d_safe" in r.reason, r.reason
         assert least == math.inf

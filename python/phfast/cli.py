@@ -226,8 +226,10 @@ def cmd_paper(args: argparse.Namespace) -> int:
         bar.clear()
         print(msg, flush=True)
 
+    if args.workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {args.workers}")
     t0 = time.perf_counter()
-    res = run_paper(out, quick=args.quick, progress=bar, log=log)
+    res = run_paper(out, quick=args.quick, progress=bar, log=log, workers=args.workers)
     bar.close()
     figures = res.get("figures") or []
     print(f"report: {out / 'report.md'}  ({time.perf_counter() - t0:.1f} s)")
@@ -426,6 +428,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "and writes Markdown/CSV tables, figures (with matplotlib) and report.md to DIR.")
     pp.add_argument("--out", default="phfast-paper", metavar="DIR", help="output directory (default: %(default)s)")
     pp.add_argument("--quick", action="store_true", help="coarse sweeps (seconds instead of minutes)")
+    pp.add_argument("--workers", type=int, default=2, help="worker processes for the sweeps (default: %(default)s)")
     pp.set_defaults(func=cmd_paper)
 
     pl = sub.add_parser("plan", help="plan one scenario file and print a summary",

@@ -5,6 +5,7 @@ the bounds, the figures and ``report.md``."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,7 @@ from .methods import METHODS, PAPER_RULE, method_table, run_methods
 from .report import report
 from .scenes import paper_scenario, placements
 from .sensitivity import sensitivity
-from .sweeps import SweepResult, sweep
+from .sweeps import SweepResult, process_pool, sweep
 from .tables import markdown_table, write_csv
 
 __all__ = ["run_paper", "PLACEMENT_METHODS", "PROPOSED"]
@@ -77,10 +78,15 @@ def run_paper(
 
     full = np.arange(0.0, 360.0, 30.0 if quick else 5.0)
     q1 = np.arange(0.0, 90.0, 15.0 if quick else 2.5)
-    log(f"sweep: {len(full)} x {len(full)} heading pairs over the full circle ...")
-    sw_full = sweep(sc, full, full, progress=progress, workers=workers).with_paper_method()
-    log(f"sweep: {len(q1)} x {len(q1)} heading pairs over the first quadrant ...")
-    sw_q1 = sweep(sc, q1, q1, progress=progress, workers=workers)
+    with ExitStack() as stack:
+        pool = stack.enter_context(process_pool(workers)) if workers > 1 else None
+        log(f"sweep: {len(full)} x {len(full)} heading pairs over the full circle ...")
+        sw_full = sweep(sc, full, full, progress=progress, workers=workers, executor=pool).with_paper_method()
+        log(f"sweep: {len(q1)} x {len(q1)} heading pairs over the first quadrant ...")
+        sw_q1 = sweep(sc, q1, q1, progress=progress, workers=workers, executor=pool)
+        log("sensitivity: kappa_max x d_safe ...")
+        sens_kw: dict[str, Any] = {"q1_step": 30.0, "kappas": (0.2, 0.3), "d_safes": (1.0,)} if quick else {"q1_step": 10.0}
+        sens = sensitivity(sc, progress=progress, workers=workers, executor=pool, **sens_kw)
     summary = [dict(r, grid="full circle") for r in sw_full.summary()] + [dict(r, grid="first quadrant") for r in sw_q1.summary()]
     _save(summary, out, "sweep_summary")
     bands = [band_row(sw_q1, d) for d in DEFINITIONS]
@@ -92,10 +98,6 @@ def run_paper(
     _save(lengths, out, "lengths_like_with_like")
     _save_sweep(sw_full, out, "full")
     _save_sweep(sw_q1, out, "q1")
-
-    log("sensitivity: kappa_max x d_safe ...")
-    sens_kw: dict[str, Any] = {"q1_step": 30.0, "kappas": (0.2, 0.3), "d_safes": (1.0,)} if quick else {"q1_step": 5.0}
-    sens = sensitivity(sc, progress=progress, workers=workers, **sens_kw)
     _save(sens, out, "sensitivity")
     _save(claims, out, "claims")
 

@@ -5,6 +5,7 @@ sweep, under both definitions of feasible."""
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
 from typing import Any
 
 import numpy as np
@@ -28,11 +29,13 @@ def sensitivity(
     d_safes: Sequence[float] = D_SAFES,
     progress: Callable[[int, int], None] | None = None,
     workers: int = 2,
+    executor: Executor | None = None,
 ) -> list[dict[str, Any]]:
     """One row per (d_safe, kappa_max): on the scene, whether the baseline,
     the paper's literal rule and phfast's default rule are feasible (both
     definitions) and claim 1's verdict; on the first-quadrant sweep (step
-    ``q1_step`` degrees), claim 3's numbers and verdicts."""
+    ``q1_step`` degrees), claim 3's numbers and verdicts. ``workers`` and
+    ``executor`` as for :func:`~.sweeps.sweep`."""
     q1 = np.arange(0.0, 90.0, q1_step)
     rows = []
     for d_safe in d_safes:
@@ -42,7 +45,7 @@ def sensitivity(
             base = plan_curvature(s.start, s.goal, s.obstacles, kappa, d_safe, objective="length", explain=False)
             paper = plan_waypoint(s.start, s.goal, s.obstacles, kappa, d_safe, rule="paper")
             auto = plan_waypoint(s.start, s.goal, s.obstacles, kappa, d_safe, rule="auto")
-            sw = sweep(s, q1, q1, SWEEP_METHODS, progress=progress, workers=workers)
+            sw = sweep(s, q1, q1, SWEEP_METHODS, progress=progress, workers=workers, executor=executor)
             row: dict[str, Any] = {"d_safe_m": d_safe, "kappa_max_per_m": kappa}
             for d in ("any", "capped"):
                 ok = (lambda r: r.feasible) if d == "any" else (lambda r: capped_ok(r, l_free))

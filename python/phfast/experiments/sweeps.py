@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable, Iterable, Sequence
+import multiprocessing
+from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,7 +19,7 @@ from ..planning import free_length, plan_curvature, plan_waypoint
 from .methods import CAP_RATIO
 from .scenes import Scenario
 
-__all__ = ["SWEEP_METHODS", "PAPER_METHOD", "SweepResult", "sweep", "band_mask", "PAPER_BAND"]
+__all__ = ["SWEEP_METHODS", "PAPER_METHOD", "SweepResult", "sweep", "band_mask", "PAPER_BAND", "process_pool"]
 
 Progress = Callable[[int, int], None]
 
@@ -118,6 +119,17 @@ def _plan_pair(sc: Scenario, sd: float, gd: float, methods: dict[str, dict[str, 
     return out, case, free_length(s2.start, s2.goal, s2.kappa_max)
 
 
+def _plan_row(sc: Scenario, sd: float, gdeg: np.ndarray, methods: dict[str, dict[str, Any]]):
+    """One start heading against every goal heading (a worker's task)."""
+    return [_plan_pair(sc, sd, gd, methods) for gd in gdeg]
+
+
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of ``workers`` spawned processes for sweeps (spawned, not
+    forked: a fork would copy the Rust thread pool's state, not its threads)."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+
+
 def sweep(
     sc: Scenario,
     start_deg: Sequence[float] | np.ndarray,
@@ -125,13 +137,16 @@ def sweep(
     methods: dict[str, dict[str, Any]] | None = None,
     progress: Progress | None = None,
     workers: int = 2,
+    executor: Executor | None = None,
 ) -> SweepResult:
     """Plans ``sc`` for every pair of start and goal headings (degrees)
     with each of ``methods`` (default :data:`SWEEP_METHODS`; each a
-    ``"curvature"`` or ``"waypoint"`` method with its options). Pairs run on
-    ``workers`` threads: the batch work inside each planner runs in Rust
-    without the GIL, so threads overlap it. Results do not depend on
-    ``workers``."""
+    ``"curvature"`` or ``"waypoint"`` method with its options).
+
+    Rows (one start heading each) run on ``executor`` if given (any
+    ``concurrent.futures.Executor``), else on ``workers`` processes (spawned:
+    the planners are partly Python, so threads would share one core), or in
+    this process for ``workers=1``. Results do not depend on how they run."""
     methods = methods or SWEEP_METHODS
     for label, args in methods.items():
         if args.get("method") not in ("curvature", "waypoint"):
@@ -143,18 +158,24 @@ def sweep(
     length = {m: np.full(shape, np.nan) for m in methods}
     case = np.empty(shape, dtype="<U2")
     l_free = np.full(shape, np.inf)
-    pairs = [(i, j) for i in range(shape[0]) for j in range(shape[1])]
     t0 = time.perf_counter()
-
-    def work(ij: tuple[int, int]):
-        i, j = ij
-        return ij, _plan_pair(sc, sdeg[i], gdeg[j], methods)
-
-    with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
-        for done, ((i, j), (res, c, lf)) in enumerate(ex.map(work, pairs), 1):
-            for m, (ok, ln, en) in res.items():
-                feas[m][i, j], length[m][i, j], energy[m][i, j] = ok, ln, en
-            case[i, j], l_free[i, j] = c, lf
+    own = None
+    if executor is None and workers > 1 and len(sdeg) > 1:
+        own = executor = process_pool(workers)
+    try:
+        rows: Iterable[list[Any]]
+        if executor is None:
+            rows = (_plan_row(sc, s, gdeg, methods) for s in sdeg)
+        else:
+            rows = executor.map(_plan_row, *zip(*[(sc, s, gdeg, methods) for s in sdeg]))
+        for i, row in enumerate(rows):
+            for j, (res, c, lf) in enumerate(row):
+                for m, (ok, ln, en) in res.items():
+                    feas[m][i, j], length[m][i, j], energy[m][i, j] = ok, ln, en
+                case[i, j], l_free[i, j] = c, lf
             if progress:
-                progress(done, len(pairs))
+                progress((i + 1) * shape[1], shape[0] * shape[1])
+    finally:
+        if own is not None:
+            own.shutdown(cancel_futures=True)
     return SweepResult(sdeg, gdeg, feas, energy, length, case, l_free, time.perf_counter() - t0)

@@ -326,8 +326,8 @@ def _infeasible(problem: _Problem, k_range, grid, stages, case, cap) -> PlanResu
         return make_result(stages[1], *args, stages=stages, reason=reason)
     branch, u0, u1, kappa = found
     path = PHPath([PHQuintic.from_poses(problem.start, problem.goal, math.exp(u0), math.exp(u1), select=branch)])
-    reason = (f"every single PH quintic {within} that clears the obstacles has max curvature >= {kappa:.4g} 1/m "
-              f"> kappa_max {problem.kappa_max} 1/m")
+    reason = (f"the least-bent single PH quintic {within} that clears the obstacles (found to the solver's "
+              f"tolerance) has max curvature {kappa:.4g} 1/m > kappa_max {problem.kappa_max} 1/m")
     return make_result(path, *args, stages=stages, reason=reason)
 
 
