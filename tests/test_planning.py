@@ -454,19 +454,24 @@ AUTO_SCENES = {
 
 @pytest.mark.parametrize("name", list(AUTO_SCENES))
 def test_auto_returns_the_shorter_of_waypoint_and_baseline(name):
-    """auto = the waypoint method unless a single quintic shorter than its
-    path is feasible (the baseline pass, capped at that length)."""
+    """auto = the tangent rule's path unless a single quintic shorter than
+    it is feasible (the coarse baseline pass capped at its length, then
+    polished); the search rule only when neither is feasible."""
     obs = AUTO_SCENES[name]
     r = plan(START, GOAL, obs, KAPPA, DSAFE)
-    wp = plan(START, GOAL, obs, KAPPA, DSAFE, method="waypoint")
-    base = plan(START, GOAL, obs, KAPPA, DSAFE, method="curvature", **{**phfast.planning.AUTO_BASELINE})
-    assert r.feasible == (wp.feasible or base.feasible)
-    if wp.feasible:
-        assert r.length <= wp.length
-    if base.feasible and (not wp.feasible or base.length < wp.length):
-        assert r.method == "curvature" and r.length == pytest.approx(base.length, rel=1e-9)
+    wp = plan_waypoint(START, GOAL, obs, KAPPA, DSAFE, rule="tangent")
+    cap = {"max_length": wp.length} if wp.feasible else {}
+    base = plan_curvature(START, GOAL, obs, KAPPA, DSAFE, **{**phfast.planning.AUTO_BASELINE, **cap})
+    if base.feasible:
+        assert r.method == "curvature" and r.feasible
+        assert r.length <= base.length * (1 + 1e-12)
+        if wp.feasible:
+            assert r.length <= wp.length
+    elif wp.feasible:
+        assert r.method == "waypoint" and r.rule == "tangent" and r.length == wp.length
     else:
-        assert r.method == "waypoint"
+        searched = plan_waypoint(START, GOAL, obs, KAPPA, DSAFE, rule="auto")
+        assert r.feasible == searched.feasible and r.length == searched.length
     verify_result(r, START, GOAL, obs, KAPPA, DSAFE)
 
 

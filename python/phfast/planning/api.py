@@ -20,10 +20,15 @@ Method = Literal["auto", "curvature", "waypoint", "direct"]
 METHODS: tuple[str, ...] = ("auto", "direct", "curvature", "waypoint")
 
 _WAYPOINT_OPTIONS = ("rule", "mode", "objective", "max_iterations", "max_waypoints")
-_CURVATURE_OPTIONS = ("mode", "objective", "k_range", "grid", "refine", "tol", "max_length_ratio", "max_length", "explain")
+_CURVATURE_OPTIONS = (
+    "mode", "objective", "k_range", "grid", "refine", "tol", "effort", "max_length_ratio", "max_length", "explain"
+)
 #: The baseline pass of method="auto": a coarse grid, objective length,
-#: capped at the waypoint path's length (it can only win by being shorter).
-AUTO_BASELINE = {"grid": 16, "objective": "length", "tol": 1e-3, "explain": False}
+#: capped at the waypoint path's length (it can only win by being shorter);
+#: when the coarse grid holds a feasible curve (the one case in which it is
+#: returned) a light refinement (window search only, to 1 %) polishes it.
+AUTO_BASELINE = {"grid": 16, "objective": "length", "explain": False, "refine": False}
+AUTO_POLISH = {"refine": True, "effort": "light", "tol": 1e-2}
 
 
 def _check_options(options: dict[str, Any]) -> None:
@@ -37,6 +42,8 @@ def _check_options(options: dict[str, Any]) -> None:
             v.check_choice(val, "mode", ("paper", "chord"))
         elif key == "objective":
             v.check_choice(val, "objective", ("energy", "length"))
+        elif key == "effort":
+            v.check_choice(val, key, ("full", "light"))
         elif key == "max_iterations":
             v.check_count(val, key, 0)
         elif key == "max_waypoints":
@@ -71,10 +78,11 @@ def plan(
     baseline, :func:`plan_curvature`; its options are passed on),
     ``"waypoint"`` (:func:`plan_waypoint`; ``rule=``, ``mode=``,
     ``objective=``, ... passed on) or ``"auto"``: the plain quintic if it is
-    feasible, else the waypoint method, unless a single quintic *shorter*
-    than its path clears and obeys the bound (the baseline pass
-    :data:`AUTO_BASELINE`, capped at that length: it costs little when no
-    such curve exists). Shortest, not least energy: the baseline's
+    feasible; else the waypoint method's tangent rule (or ``rule=``), unless
+    a single quintic shorter than its path is feasible (a coarse baseline
+    pass capped at that length, :data:`AUTO_BASELINE`, polished by
+    :data:`AUTO_POLISH` when it is returned); the search rule only when
+    neither is feasible, since it costs ten to a hundred times more. Shortest, not least energy: the baseline's
     least-energy curve is often a loop many chords long."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     if s.distance_to(g) == 0.0:
@@ -98,11 +106,18 @@ def plan(
     blocked = blocked_end(s, g, obs, d_safe)
     if blocked is not None:
         return make_result(None, obs, kappa_max, d_safe, "auto", case, reason=blocked)
-    wp = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **wp_opts)
-    base_opts = {**AUTO_BASELINE, **cv_opts}
-    if wp.feasible:
-        base_opts["max_length"] = wp.length
+    # The cheap candidates first: the tangent rule (unless a rule is given)
+    # and a coarse single-quintic pass capped at its length; the search
+    # fallback only when neither is feasible.
+    explicit_rule = wp_opts.get("rule") is not None
+    wp = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{"rule": "tangent", **wp_opts})
+    base_opts = {**AUTO_BASELINE, **cv_opts, **({"max_length": wp.length} if wp.feasible else {})}
     base = plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **base_opts)
-    if base.feasible and (not wp.feasible or base.length < wp.length):
-        return base
-    return wp
+    if not base.feasible:
+        if not wp.feasible and not explicit_rule:
+            wp = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{**wp_opts, "rule": "auto"})
+        return wp
+    if "refine" not in cv_opts:  # it is returned: polish it (within the same cap)
+        polished = plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **{**base_opts, **AUTO_POLISH})
+        base = polished if polished.feasible and polished.length <= base.length else base
+    return base

@@ -43,15 +43,18 @@ from .chains import Objective
 from .result import PlanResult, make_result
 from .verify import KAPPA_RTOL, blocked_end, clear_mask, kappa_mask
 
-__all__ = ["plan_curvature", "free_length", "DEFAULT_K_RANGE", "DEFAULT_GRID"]
+__all__ = ["plan_curvature", "free_length", "DEFAULT_K_RANGE", "DEFAULT_GRID", "EFFORTS"]
 
 DEFAULT_K_RANGE = (0.05, 12.0)
 DEFAULT_GRID = 64
 DEFAULT_TOL = 1e-3
-# The refinement: _WINDOWS windows of (2 _HALF + 1)^2 points, at most
-# _MAX_MOVES moves along a band; basins above _DROP_ABOVE x the best stop.
-_HALF, _MAX_MOVES, _DROP_ABOVE, _WINDOWS = 4, 40, 1.2, 3
-_FINE, _LEVELS, _NEAR, _SEEDS = 4, 2, 0.1, 6  # the finer passes: subdivision, levels, seeding
+# The refinement: windows of (2 half + 1)^2 points, at most
+# _MAX_MOVES moves along a band (_MOVES_PER_STEP at one step size); basins
+# above _DROP_ABOVE x the best stop.
+_MAX_MOVES, _MOVES_PER_STEP, _DROP_ABOVE = 40, 12, 1.2
+_FINE, _NEAR, _SEEDS = 4, 0.1, 6  # the finer passes: subdivision, seeding violation, seeds
+#: What each ``effort`` does: finer passes, windows, window half-width.
+EFFORTS = {"full": (2, 3, 4), "light": (0, 1, 1)}
 
 
 class _Problem:
@@ -66,7 +69,9 @@ class _Problem:
         self._s = np.array([start.x, start.y, start.heading])
         self._g = np.array([goal.x, goal.y, goal.heading])
 
-    def evaluate(self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(
+        self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None, violations: bool = True
+    ) -> tuple[np.ndarray, np.ndarray | None]:
         """Objective values and constraint violations, each ``(4, N)``
         (branch, candidate), for magnitudes in metres: the value is inf where
         infeasible, the violation 0 where feasible and otherwise the summed
@@ -75,7 +80,8 @@ class _Problem:
         scores all branches in one pass, cheap tests first (length cap, end
         curvature, exact max curvature, then clearance); the energy is
         computed only where feasible. The verdict is :mod:`.verify`'s rule.
-        ``branches``: score only that branch of each candidate."""
+        ``branches``: score only that branch of each candidate;
+        ``violations=False`` skips them (None)."""
         cap = self.kappa_max * (1 + KAPPA_RTOL) if self.kappa_max is not None else None
         length, kappa, clear = _core.pose_pair_grid_scores(
             self.start, self.goal, k0, k1, self.obstacles, kappa_cap=cap,
@@ -85,15 +91,7 @@ class _Problem:
         ok = (length <= self.max_length) & kappa_mask(kappa, self.kappa_max) & np.isfinite(kappa)
         if self.obstacles:
             ok &= clear_mask(clear, self.d_safe, self.chord)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            viol = np.where(np.isfinite(length), np.maximum(length / self.max_length - 1.0, 0.0), np.inf)
-            if self.kappa_max is not None:
-                viol = viol + np.maximum(np.where(np.isfinite(kappa), kappa, 0.0) / self.kappa_max - 1.0, 0.0)
-            if self.obstacles:
-                known = np.isfinite(clear)
-                short = np.maximum(self.d_safe - clear, 0.0) / max(self.d_safe, 1e-9 * self.chord) + (clear <= 0.0)
-                viol = viol + np.where(known, short, 0.0)
-        viol = np.where(ok, 0.0, np.maximum(viol, 1e-300))
+        viol = self._violations(ok, length, kappa, clear) if violations else None
         if self.objective == "length":
             return np.where(ok, length, np.inf), viol
         if self.objective == "kappa":  # the least-bent clearing curve, behind an infeasible verdict
@@ -107,30 +105,38 @@ class _Problem:
                 values[branch, idx] = b.bending_energy
         return values, viol
 
-
-def _local_minima(values: np.ndarray) -> np.ndarray:
-    """Indices (branch, i, j) of the finite cells no larger than any of
-    their 8 neighbours, per branch; best first."""
-    padded = np.pad(values, ((0, 0), (1, 1), (1, 1)), constant_values=np.inf)
-    g = values.shape[1]
-    is_min = np.isfinite(values)
-    for di in (-1, 0, 1):
-        for dj in (-1, 0, 1):
-            if di or dj:
-                is_min &= values <= padded[:, 1 + di : 1 + di + g, 1 + dj : 1 + dj + g]
-    cells = np.argwhere(is_min)
-    order = np.argsort(values[is_min], kind="stable")
-    return cells[order]
+    def _violations(self, ok: np.ndarray, length: np.ndarray, kappa: np.ndarray, clear: np.ndarray) -> np.ndarray:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            viol = np.where(np.isfinite(length), np.maximum(length / self.max_length - 1.0, 0.0), np.inf)
+            if self.kappa_max is not None:
+                viol = viol + np.maximum(np.where(np.isfinite(kappa), kappa, 0.0) / self.kappa_max - 1.0, 0.0)
+            if self.obstacles:
+                known = np.isfinite(clear)
+                short = np.maximum(self.d_safe - clear, 0.0) / max(self.d_safe, 1e-9 * self.chord) + (clear <= 0.0)
+                viol = viol + np.where(known, short, 0.0)
+        return np.where(ok, 0.0, np.maximum(viol, 1e-300))
 
 
-def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], cell: float, bounds, tol: float):
+@functools.lru_cache(maxsize=64)
+def _grid(k_range: tuple[float, float], grid: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """The grid's factors (k0, k1 as multiples of the chord, flattened,
+    read-only) and its step in log k."""
+    factors = np.geomspace(k_range[0], k_range[1], grid)
+    f0, f1 = (a.ravel() for a in np.meshgrid(factors, factors, indexing="ij"))
+    f0.flags.writeable = f1.flags.writeable = False
+    return f0, f1, math.log(factors[1] / factors[0])
+
+
+def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], cell: float, bounds, tol: float,
+            half: int = 4):
     """A moving, zooming window search from each ``(branch, u0, u1, value)``
-    (u = log k): a 9 x 9 window of step ``cell`` recentred on every better
+    (u = log k): a window of (2 ``half`` + 1)^2 points (9 x 9 by default;
+    3 x 3 is a pattern search) of step ``cell`` recentred on every better
     point it finds (so it follows thin, curved feasible bands), shrunk by 3
     when it finds none, until the step is below ``tol``. Only the basins
     within 20 % of the best go on."""
-    offsets = np.array([(a, b) for a in range(-_HALF, _HALF + 1) for b in range(-_HALF, _HALF + 1)], float)
-    states = [[b, u0, u1, val, cell, 0] for b, u0, u1, val in starts]  # ..., step, moves
+    offsets = np.array([(a, b) for a in range(-half, half + 1) for b in range(-half, half + 1)], float)
+    states = [[b, u0, u1, val, cell, 0, 0] for b, u0, u1, val in starts]  # ..., step, moves, moves at this step
     lo, hi = bounds
     while True:
         lowest = min(s[3] for s in states)  # basins well above the best cannot win
@@ -142,17 +148,19 @@ def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], ce
         m = len(offsets)
         cand = np.clip(np.concatenate([np.array([s[1], s[2]]) + s[4] * offsets for s in active]), lo, hi)
         branches = np.repeat([int(s[0]) for s in active], m)
-        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches)[0]
+        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches, violations=False)[0]
         for n, s in enumerate(active):
             part = values[int(s[0]), m * n : m * (n + 1)]
             j = int(np.argmin(part))
             moved = part[j] < s[3]
             if moved:
                 s[1], s[2], s[3] = float(cand[m * n + j, 0]), float(cand[m * n + j, 1]), float(part[j])
-            if moved and s[5] < _MAX_MOVES:
+            if moved and s[5] < _MAX_MOVES and s[6] < _MOVES_PER_STEP:
                 s[5] += 1  # recentre on the better point (follows a band), same step
+                s[6] += 1
             else:
                 s[4] /= 3.0
+                s[6] = 0
     winner = min(states, key=lambda s: s[3])
     return int(winner[0]), winner[1], winner[2], winner[3]
 
@@ -188,6 +196,7 @@ def plan_curvature(
     grid: int = DEFAULT_GRID,
     refine: bool = True,
     tol: float = DEFAULT_TOL,
+    effort: str = "full",
     max_length_ratio: float | None = None,
     max_length: float | None = None,
     mode: Mode = "paper",
@@ -200,7 +209,9 @@ def plan_curvature(
     ``max |kappa| <= kappa_max`` (1/m). Feasible iff the solver finds such a
     curve. ``max_length_ratio`` caps the length at that multiple of
     :func:`free_length`; ``max_length`` (m) caps it absolutely (the smaller
-    cap applies). ``refine=False`` keeps the best grid point. An infeasible
+    cap applies). ``refine=False`` keeps the best grid point; ``effort``:
+    ``"full"`` (the solver above) or ``"light"`` (no finer passes, one
+    pattern search from the best grid point: fast, not to the 1 % bound). An infeasible
     result explains itself with the least-bent clearing curve (its path is
     that curve); ``explain=False`` skips that search (faster, for sweeps)."""
     s, g, obs, kappa_max, d_safe, k_range, grid, tol, ratio = _validate(
@@ -218,7 +229,7 @@ def plan_curvature(
     if blocked is not None:
         return make_result(None, obs, kappa_max, d_safe, "curvature", case, stages=stages, reason=blocked)
     problem = _Problem(s, g, obs, kappa_max, d_safe, objective, cap)
-    found = _solve(problem, k_range, grid, tol if refine else None)
+    found = _solve(problem, k_range, grid, tol if refine else None, EFFORTS[v.check_choice(effort, "effort", tuple(EFFORTS))])
     if found is None:
         if not explain:
             reason = "no single PH quintic on the grid clears the obstacles within the bounds"
@@ -229,32 +240,31 @@ def plan_curvature(
     return make_result(path, obs, kappa_max, d_safe, "curvature", case, stages=stages)
 
 
-def _solve(problem: _Problem, k_range: tuple[float, float], grid: int, tol: float | None):
-    """The coarse grid, then (``tol`` given) two finer passes around its most
-    promising points, then window searches from the best: ``(branch, log k0,
-    log k1, value)`` of the best feasible point, or None."""
+def _solve(problem: _Problem, k_range: tuple[float, float], grid: int, tol: float | None,
+           effort: tuple[int, int, int] = EFFORTS["full"]):
+    """The coarse grid, then (``tol`` given) the ``effort``'s finer passes
+    around its most promising points, then window searches from the best:
+    ``(branch, log k0, log k1, value)`` of the best feasible point, or None."""
     chord = problem.chord
-    factors = np.geomspace(k_range[0], k_range[1], grid)
-    k0, k1 = (chord * a.ravel() for a in np.meshgrid(factors, factors, indexing="ij"))
-    values, viol = problem.evaluate(k0, k1)
+    f0, f1, cell = _grid(k_range, grid)
+    k0, k1 = chord * f0, chord * f1
+    values, viol = problem.evaluate(k0, k1, violations=tol is not None)
+    if tol is None or viol is None:  # the best grid point
+        b, j = np.unravel_index(int(np.argmin(values)), values.shape)
+        v = float(values[b, j])
+        return (int(b), math.log(k0[j]), math.log(k1[j]), v) if math.isfinite(v) else None
     pts = _Points(np.repeat(np.arange(4), k0.size), np.tile(np.log(k0), 4), np.tile(np.log(k1), 4),
                   values.ravel(), viol.ravel())
-    if tol is None:
-        minima = _local_minima(values.reshape(4, grid, grid))
-        if len(minima) == 0:
-            return None
-        b, i, j = minima[0]
-        return int(b), math.log(k0[i * grid + j]), math.log(k1[i * grid + j]), float(values[b, i * grid + j])
-    cell = math.log(factors[1] / factors[0])
     bounds = (math.log(chord * k_range[0]), math.log(chord * k_range[1]))
     step = cell
-    for _ in range(_LEVELS):
+    passes, windows, half = effort
+    for _ in range(passes):
         pts = pts.concat(_finer(problem, pts, step, bounds))
         step /= _FINE
-    starts = pts.starts(_WINDOWS, 4 * step)
+    starts = pts.starts(windows, 4 * step)
     if not starts:
         return None
-    best = _refine(problem, starts, step, bounds, tol)
+    best = _refine(problem, starts, step if passes else step / 2, bounds, tol, half)
     return best if math.isfinite(best[3]) else None
 
 
@@ -307,6 +317,7 @@ def _finer(problem: _Problem, pts: _Points, step: float, bounds) -> _Points:
     u1 = np.clip((pts.u1[seeds, None] + d1).ravel(), *bounds)
     b = np.repeat(pts.b[seeds], len(d0))
     values, viol = problem.evaluate(np.exp(u0), np.exp(u1), b)
+    assert viol is not None
     cols = np.arange(len(b))
     return _Points(b, u0, u1, values[b, cols], viol[b, cols])
 
