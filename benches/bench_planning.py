@@ -19,13 +19,21 @@ import phfast
 from phfast import experiments as ex
 
 
-def best_of(fn, k: int = 5) -> float:
+def _times(fn, k: int) -> list[float]:
     ts = []
     for _ in range(k):
         t0 = time.perf_counter()
         fn()
         ts.append(time.perf_counter() - t0)
-    return min(ts)
+    return ts
+
+
+def best_of(fn, k: int = 5) -> float:
+    return min(_times(fn, k))
+
+
+def median_of(fn, k: int = 21) -> float:
+    return float(np.median(_times(fn, k)))
 
 
 def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
@@ -40,15 +48,6 @@ def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
         if all(math.hypot(c[0] - o.center[0], c[1] - o.center[1]) > r + o.radius + 20 for o in obs):
             obs.append(phfast.Circle(c, r))
     return phfast.SwarmScenario(starts, goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=tuple(obs))
-
-
-def median_of(fn, k: int = 21) -> float:
-    ts = []
-    for _ in range(k):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
 
 
 def one_obstacle_scenes(n: int = 40, seed: int = 7) -> list[tuple[phfast.Pose, phfast.Pose, object]]:

@@ -385,3 +385,43 @@ SAMPLE_IDS = [f"curve{i}" for i in range(len(SAMPLE_CURVES))]
 def curve(request) -> phfast.PHQuintic:
     """A handful of regular, curved test curves."""
     return SAMPLE_CURVES[request.param]
+
+
+def fd_weights(offsets: np.ndarray, order: int) -> np.ndarray:
+    """Finite-difference weights (step 1) of the ``order``-th derivative on
+    the integer ``offsets``: exact for polynomials of degree < len(offsets)."""
+    n = len(offsets)
+    vander = np.vander(offsets.astype(float), n, increasing=True).T  # row j: offsets**j
+    rhs = np.zeros(n)
+    rhs[order] = math.factorial(order)
+    return np.linalg.solve(vander, rhs)
+
+
+def fd_curvature(seg: phfast.PHQuintic, ts: np.ndarray, h: float = 0.01) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(kappa, r', r'') at ``ts`` by 7-point finite differences of
+    ``seg.point`` (step ``h``): exact on a quintic's degree-5 coordinates up
+    to rounding (~1e-10 relative); one-sided within 3 steps of the ends
+    (``point`` accepts t in [0, 1] only)."""
+    ts = np.asarray(ts, dtype=float)
+    kappa = np.empty(len(ts))
+    d1 = np.empty((len(ts), 2))
+    d2 = np.empty((len(ts), 2))
+    groups = [
+        ((ts >= 3 * h) & (ts <= 1 - 3 * h), np.arange(-3, 4)),
+        (ts < 3 * h, np.arange(0, 7)),
+        (ts > 1 - 3 * h, np.arange(-6, 1)),
+    ]
+    for mask, offs in groups:
+        t = ts[mask]
+        w1, w2 = fd_weights(offs, 1), fd_weights(offs, 2)
+        a = np.zeros((len(t), 2))
+        b = np.zeros((len(t), 2))
+        for o, c1, c2 in zip(offs, w1, w2):
+            p = seg.point(np.clip(t + o * h, 0.0, 1.0))
+            a += c1 * p
+            b += c2 * p
+        a /= h
+        b /= h * h
+        d1[mask], d2[mask] = a, b
+        kappa[mask] = (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]) / np.hypot(a[:, 0], a[:, 1]) ** 3
+    return kappa, d1, d2

@@ -26,7 +26,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import angle_diff
+from conftest import angle_diff, fd_curvature
 
 import phfast
 from phfast import Circle, PHQuintic, PlanResult, Polygon, Pose, Rectangle, plan_curvature
@@ -159,14 +159,6 @@ def sampled_clearance(seg: PHQuintic, obstacle) -> float:
     return best
 
 
-def _fd_weights(offsets: np.ndarray, order: int) -> np.ndarray:
-    n = len(offsets)
-    vander = np.vander(offsets.astype(float), n, increasing=True).T
-    rhs = np.zeros(n)
-    rhs[order] = math.factorial(order)
-    return np.linalg.solve(vander, rhs)
-
-
 def curvature_from_derivatives(seg: PHQuintic, ts: np.ndarray) -> np.ndarray:
     """kappa = cross(r', r'') / |r'|^3 from ``derivative(t, 1)``, ``(t, 2)``."""
     d1 = np.asarray(seg.derivative(ts, 1))
@@ -176,30 +168,8 @@ def curvature_from_derivatives(seg: PHQuintic, ts: np.ndarray) -> np.ndarray:
 
 
 def curvature_fd(seg: PHQuintic, ts: np.ndarray, h: float = 0.01) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(kappa, r', r'') by 7-point finite differences of ``point`` (exact on
-    a quintic's coordinates up to rounding); one-sided near the ends."""
-    kappa = np.empty(len(ts))
-    d1 = np.empty((len(ts), 2))
-    d2 = np.empty((len(ts), 2))
-    groups = [
-        ((ts >= 3 * h) & (ts <= 1 - 3 * h), np.arange(-3, 4)),
-        (ts < 3 * h, np.arange(0, 7)),
-        (ts > 1 - 3 * h, np.arange(-6, 1)),
-    ]
-    for mask, offs in groups:
-        t = ts[mask]
-        w1, w2 = _fd_weights(offs, 1), _fd_weights(offs, 2)
-        a = np.zeros((len(t), 2))
-        b = np.zeros((len(t), 2))
-        for o, c1, c2 in zip(offs, w1, w2):
-            p = seg.point(np.clip(t + o * h, 0.0, 1.0))
-            a += c1 * p
-            b += c2 * p
-        a /= h
-        b /= h * h
-        d1[mask], d2[mask] = a, b
-        kappa[mask] = (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]) / np.hypot(a[:, 0], a[:, 1]) ** 3
-    return kappa, d1, d2
+    """(kappa, r', r'') by 7-point finite differences of ``point``."""
+    return fd_curvature(seg, ts, h)
 
 
 def verify_single_quintic(r: PlanResult, start: Pose, goal: Pose, obstacles, kappa_max, d_safe) -> dict:

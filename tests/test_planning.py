@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import angle_diff
+from conftest import angle_diff, fd_curvature
 
 import phfast
 from phfast import (
@@ -145,56 +145,12 @@ def segment_min_distance(seg: PHQuintic, obstacle) -> float:
     return float(min(d.min(), own_signed_distance(obstacle, seg.point(ts2)).min()))
 
 
-def _fd_weights(offsets: np.ndarray, order: int) -> np.ndarray:
-    """Finite-difference weights (step 1) of the ``order``-th derivative on
-    the integer ``offsets``: exact for polynomials of degree < len(offsets)."""
-    n = len(offsets)
-    vander = np.vander(offsets.astype(float), n, increasing=True).T  # row j: offsets**j
-    rhs = np.zeros(n)
-    rhs[order] = math.factorial(order)
-    return np.linalg.solve(vander, rhs)
-
-
-_STENCILS = {
-    "central": np.arange(-3, 4),
-    "forward": np.arange(0, 7),
-    "backward": np.arange(-6, 1),
-}
-_FD_STEP = 0.01  # parameter step of the stencils
-
-
 def segment_max_abs_curvature_fd(seg: PHQuintic) -> float:
-    """|kappa| at N_SAMPLES parameters by finite differences of the points.
-
-    The stencils have 7 points (step 0.01), so they are exact for the
-    quintic's degree-5 coordinates: only rounding remains (~1e-10 relative),
-    unlike 3-point differences at a fine step whose rounding error (~1e-6)
-    is as large as the tolerance. Central stencils inside, one-sided ones
-    within 3 steps of the ends (``point`` accepts t in [0, 1] only)."""
-    ts = np.linspace(0.0, 1.0, N_SAMPLES)
-    H = _FD_STEP
-    groups = {
-        "central": (ts >= 3 * H) & (ts <= 1 - 3 * H),
-        "forward": ts < 3 * H,
-        "backward": ts > 1 - 3 * H,
-    }
-    kmax = 0.0
-    for name, mask in groups.items():
-        t = ts[mask]
-        offs = _STENCILS[name]
-        w1, w2 = _fd_weights(offs, 1), _fd_weights(offs, 2)
-        d1 = np.zeros((len(t), 2))
-        d2 = np.zeros((len(t), 2))
-        for o, a, b in zip(offs, w1, w2):
-            p = seg.point(np.clip(t + o * H, 0.0, 1.0))
-            d1 += a * p
-            d2 += b * p
-        d1 /= H
-        d2 /= H * H
-        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        speed = np.hypot(d1[:, 0], d1[:, 1])
-        kmax = max(kmax, float(np.max(np.abs(cross) / speed**3)))
-    return kmax
+    """max |kappa| at N_SAMPLES parameters by 7-point finite differences of
+    the points (conftest.fd_curvature: exact on a quintic's coordinates up to
+    rounding, unlike 3-point differences at a fine step whose rounding error
+    is as large as the tolerance)."""
+    return float(np.max(np.abs(fd_curvature(seg, np.linspace(0.0, 1.0, N_SAMPLES))[0])))
 
 
 def test_fd_curvature_matches_reference():

@@ -28,7 +28,7 @@ _CURVATURE_OPTIONS = (
 #: when the coarse grid holds a feasible curve (the one case in which it is
 #: returned) a light refinement (window search only, to 1 %) polishes it.
 AUTO_BASELINE = {"grid": 16, "objective": "length", "explain": False, "refine": False}
-AUTO_POLISH = {"refine": True, "effort": "light", "tol": 1e-2}
+AUTO_POLISH = {"refine": True, "effort": "light", "tol": 5e-2}
 
 
 def _check_options(options: dict[str, Any]) -> None:
