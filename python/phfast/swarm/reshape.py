@@ -1,0 +1,117 @@
+"""Reshaping a path with its Hermite branches held fixed: lengthening it
+to a target length by its tangent magnitudes (the paper's group's way to
+equal lengths)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _core
+from .._core import PHPath, PHQuintic, Pose
+from ..geometry import Obstacle
+from ..planning import check_path
+
+__all__ = ["LENGTH_TOL", "lengthen_to"]
+
+#: Relative tolerance of the equal-length matching.
+LENGTH_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class _Segment:
+    start: Pose
+    end: Pose
+    k0: float
+    k1: float
+    branch: int
+
+
+def _segments_of(path: PHPath) -> list[_Segment]:
+    """Each segment's end poses, tangent magnitudes and Hermite branch."""
+    out = []
+    for q in path.segments:
+        w = q.w
+        k0, k1 = abs(w[0]) ** 2, abs(w[2]) ** 2  # |r'(0)|, |r'(1)|
+        s, e = q.start, q.end
+        d0 = (k0 * math.cos(s.heading), k0 * math.sin(s.heading))
+        d1 = (k1 * math.cos(e.heading), k1 * math.sin(e.heading))
+        cands = PHQuintic.hermite_all(s.position, e.position, d0, d1)
+        cp = q.control_points
+        branch = int(np.argmin([np.abs(c.control_points - cp).max() for c in cands]))
+        out.append(_Segment(s, e, k0, k1, branch))
+    return out
+
+
+def _build(segs: Sequence[_Segment], f0: float, f1: float) -> PHPath:
+    """The path with every segment's start magnitude times f0 and end
+    magnitude times f1 (the joins keep their poses, so G1 holds)."""
+    return PHPath(
+        [PHQuintic.from_poses(s.start, s.end, s.k0 * f0, s.k1 * f1, select=s.branch) for s in segs]
+    )
+
+
+def _lengths(segs: Sequence[_Segment], f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
+    """Path lengths for arrays of magnitude factors, one batch per segment."""
+    total = np.zeros(len(f0))
+    for sg in segs:
+        m = len(f0)
+        batch = _core.poses_batch(
+            np.tile([sg.start.x, sg.start.y, sg.start.heading], (m, 1)),
+            np.tile([sg.end.x, sg.end.y, sg.end.heading], (m, 1)),
+            sg.k0 * f0,
+            sg.k1 * f1,
+            select=sg.branch,
+        )
+        total += batch.length
+    return total
+
+
+def lengthen_to(
+    path: PHPath,
+    target: float,
+    obstacles: Sequence[Obstacle],
+    kappa_max: float | None,
+    d_safe: float,
+    ratio: float = 1.0,
+) -> PHPath | None:
+    """The path reshaped to length ``target`` (m, to a relative 1e-9) by
+    scaling its tangent magnitudes — start magnitudes by ``f * ratio``, end
+    magnitudes by ``f / ratio`` — with each segment's branch held fixed,
+    feasible for the obstacles and ``kappa_max``; None if no scale works
+    (e.g. a straight path, whose length no magnitude changes)."""
+    if abs(path.length - target) <= LENGTH_TOL * target and ratio == 1.0:
+        return path
+    segs = _segments_of(path)
+    grid = np.geomspace(0.2, 40.0, 64)
+    lens = _lengths(segs, grid * ratio, grid / ratio) - target
+    crossings = np.flatnonzero(np.sign(lens[:-1]) * np.sign(lens[1:]) <= 0)
+    # Prefer the crossing closest to the current magnitudes (factor 1).
+    for i in sorted(crossings, key=lambda i: abs(math.log(grid[i]))):
+        lo, hi, flo, fhi = grid[i], grid[i + 1], lens[i], lens[i + 1]
+        f = lo
+        for _ in range(100):
+            # Illinois-style false position in log f, bisection as a guard.
+            x = math.log(lo) + (math.log(hi) - math.log(lo)) * flo / (flo - fhi) if flo != fhi else 0.5 * (math.log(lo) + math.log(hi))
+            if not (math.log(lo) < x < math.log(hi)):
+                x = 0.5 * (math.log(lo) + math.log(hi))
+            f = math.exp(x)
+            fm = float(_lengths(segs, np.array([f * ratio]), np.array([f / ratio]))[0] - target)
+            if abs(fm) <= 0.25 * LENGTH_TOL * target or hi / lo - 1 < 1e-15:
+                break
+            if (fm < 0) == (flo < 0):
+                lo, flo = f, fm
+                fhi *= 0.5
+            else:
+                hi, fhi = f, fm
+                flo *= 0.5
+        cand = _build(segs, f * ratio, f / ratio)
+        if abs(cand.length - target) > LENGTH_TOL * target:
+            continue
+        ok, _, _ = check_path(cand, obstacles, kappa_max, d_safe)
+        if ok:
+            return cand
+    return None
