@@ -460,9 +460,10 @@ def test_single_vehicle_and_no_obstacles():
 def test_lengthening_when_an_obstacle_is_on_one_vehicles_way():
     """A circle on the middle vehicle's straight line: its detour makes it the
     longest, and the two curved outer paths are lengthened to match (same
-    speed for all, lengths equal to 1e-9 relative)."""
+    speed for all, lengths equal to 1e-9 relative): arrival="length", the
+    paper's framework."""
     ob = Circle((0, 200), 6)
-    sc = curved_three([ob])
+    sc = curved_three([ob], arrival="length")
     free = plan_swarm(curved_three())
     assert free.feasible
     p = plan_swarm(sc)
@@ -491,8 +492,9 @@ def test_lengthening_when_an_obstacle_is_on_one_vehicles_way():
 
 def test_straight_paths_get_speed_instead_of_length():
     """Straight flights cannot be lengthened by tangent magnitudes: a detour of
-    one vehicle slows the others instead, with the common arrival time kept."""
-    sc = straight_three(obstacles=(Circle((0, 200), 6),))
+    one vehicle slows the others instead, with the common arrival time kept
+    (arrival="length"; "auto" gives every vehicle its own speed anyway)."""
+    sc = straight_three(obstacles=(Circle((0, 200), 6),), arrival="length")
     p = plan_swarm(sc)
     assert p.feasible, p.reason
     verify_plan(p)

@@ -3,7 +3,8 @@ of a conflicting pair."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -11,6 +12,7 @@ from .. import _core
 from .._core import PHPath
 from ..geometry import Circle, Obstacle
 from ..planning import plan
+from ..planning.verify import clear_mask
 from .reshape import lengthen_to
 from .scenario import SwarmScenario
 
@@ -60,3 +62,126 @@ def _replace_row(seps: np.ndarray, v: int, paths: Sequence[PHPath], speeds: Sequ
             d = _core.timed_separation(paths[v], speeds[v], paths[j], speeds[j]).distance
             out[v, j] = out[j, v] = d
     return out
+
+
+# ----------------------------------------------------------------------------
+# Deconfliction: cheap repairs at the same length, then sidesteps
+# ----------------------------------------------------------------------------
+
+Assign = Callable[[list[PHPath]], "tuple[list[PHPath], list[float], float] | str"]
+
+
+def _conflicts(seps: np.ndarray, d_sep: float, scale: float) -> int:
+    """How many pairs are closer than ``d_sep`` (the one separation rule)."""
+    if len(seps) < 2:
+        return 0
+    iu = np.triu_indices(len(seps), 1)
+    # The clearance rule, read for separations: > 0, and >= d_sep to 1e-9 of the scene.
+    return int(np.count_nonzero(~clear_mask(seps[iu], d_sep, scale)))
+
+
+def _better(new: np.ndarray, old: np.ndarray, d_sep: float, scale: float) -> bool:
+    """Fewer conflicting pairs, or as many and a minimum separation larger by
+    a margin (1e-3 d_sep: a no-op reshape of a straight path does not count)."""
+    a, b = _conflicts(new, d_sep, scale), _conflicts(old, d_sep, scale)
+    return a < b or (a == b and float(new.min()) > float(old.min()) + 1e-3 * max(d_sep, 1e-9 * scale))
+
+
+def neighbour_standins(
+    sc: SwarmScenario, paths: Sequence[PHPath], speeds: Sequence[float], v: int, grow: float = 1.0
+) -> list[Obstacle]:
+    """Static stand-ins for the neighbours vehicle ``v`` comes too close to:
+    a disk where the neighbour is at their closest approach (certified),
+    grown by how far it moves while ``v`` passes (radius ``grow d_sep (1 +
+    speed_j / speed_v)``), kept clear of ``v``'s own start and goal."""
+    out: list[Obstacle] = []
+    start, goal = sc.starts[v].position, sc.goals[v].position
+    for j in range(sc.n):
+        if j == v:
+            continue
+        sep = _core.timed_separation(paths[v], speeds[v], paths[j], speeds[j])
+        if sep.distance >= sc.d_sep:
+            continue
+        c = sep.point_b
+        room = min(math.dist(c, start), math.dist(c, goal)) - sc.d_safe
+        r = min(grow * sc.d_sep * (1.0 + speeds[j] / speeds[v]), 0.9 * room)
+        if r > 0:
+            out.append(Circle(c, r))
+    return out
+
+
+def _SIDESTEPS(pi: int, pj: int):
+    """The sidestep attempts in order: the later vehicle, then the earlier;
+    stand-ins grown x1, x1.6, x2.5; the default planner, then the search."""
+    for grow in (1.0, 1.6, 2.5):
+        for rule in (None, "search"):
+            for v in (max(pi, pj), min(pi, pj)):
+                yield v, grow, rule
+
+
+def deconflict(
+    sc: SwarmScenario,
+    paths: list[PHPath],
+    speeds: list[float],
+    arrival: float,
+    known: list[list[Obstacle]],
+    repairs: list[str],
+    assign: Assign,
+) -> tuple[list[PHPath], list[float], float, np.ndarray]:
+    """Repairs the closest pair until every pair keeps ``d_sep``:
+
+    1. cheap repairs of one vehicle at the same length (other tangent-
+       magnitude ratios), keeping the speeds;
+    2. a sidestep: the vehicle later in the priority order (then the other)
+       re-planned at any length around stand-ins for every neighbour it
+       conflicts with (:func:`neighbour_standins`), the arrival re-assigned
+       (``assign``) and every separation re-certified.
+
+    A change is kept only if it lowers the number of conflicting pairs, or
+    keeps it and raises the minimum separation. Stand-ins a vehicle has
+    avoided stay in its obstacle list (``known``), so later re-plans keep
+    them. Returns paths, speeds, arrival time and the separation matrix."""
+    scale = max(p.length for p in paths)
+    seps = _separations(paths, speeds)
+    for _round in range(3 * sc.n):
+        if sc.n < 2 or _conflicts(seps, sc.d_sep, scale) == 0:
+            break
+        pi, pj = (int(x) for x in np.unravel_index(int(np.argmin(seps)), seps.shape))
+        done = False
+        for v in (max(pi, pj), min(pi, pj)):  # cheap: same length, same speeds
+            for how, q in _reshapes(sc, v, paths[v], known[v], replan=False):
+                trial = paths[:v] + [q] + paths[v + 1 :]
+                s2 = _replace_row(seps, v, trial, speeds)
+                if _better(s2, seps, sc.d_sep, scale):
+                    repairs.append(f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} {how}")
+                    paths, seps, done = trial, s2, True
+                    break
+            if done:
+                break
+        if done:
+            continue
+        for v, grow, rule in _SIDESTEPS(pi, pj):  # sidestep around the neighbours' stand-ins
+            stand = neighbour_standins(sc, paths, speeds, v, grow)
+            if not stand:
+                continue
+            obs = known[v] + stand
+            r = plan(sc.starts[v], sc.goals[v], obs, sc.kappa_max, sc.d_safe, "waypoint" if rule else "auto",
+                     **({"rule": rule} if rule else {}))
+            if not r.feasible or r.path is None:
+                continue
+            eq = assign(paths[:v] + [r.path] + paths[v + 1 :])
+            if isinstance(eq, str):
+                continue
+            tp, ts, ta = eq
+            s2 = _separations(tp, ts)
+            if _better(s2, seps, sc.d_sep, scale):
+                known[v] = obs
+                repairs.append(
+                    f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} sidestepped "
+                    f"around {len(stand)} neighbour stand-in(s): {paths[v].length:.6g} m -> {r.path.length:.6g} m"
+                )
+                paths, speeds, arrival, seps, done = tp, ts, ta, s2, True
+                break
+        if not done:
+            break
+    return paths, speeds, arrival, seps

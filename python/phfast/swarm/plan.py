@@ -11,8 +11,9 @@ import numpy as np
 from .._core import PHPath
 from ..geometry import Obstacle, moving_clearance
 from ..planning import PlanResult, min_path_clearance, plan
-from .arrival import _equalise
-from .deconflict import _avoidance_obstacle, _replace_row, _reshapes, _separations
+from ..planning.verify import clear_mask
+from .arrival import assign_arrival
+from .deconflict import deconflict
 from .results import SwarmPlan, VehiclePlan
 from .scenario import SwarmScenario
 
@@ -45,6 +46,11 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     repairs: list[str] = []
     known: list[list[Obstacle]] = [list(sc.obstacles) for _ in range(sc.n)]
     speeds_guess = [sc.speed] * sc.n
+    mode = getattr(sc, "arrival", "auto")
+
+    def assign(ps: list[PHPath]):
+        return assign_arrival(sc, ps, known, repairs, mode)
+
     for _round in range(4):
         results = []
         for i in range(sc.n):
@@ -65,7 +71,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
             i = bad[0]
             return _infeasible(sc, results, repairs, f"vehicle {i} has no feasible path: {results[i].reason}")
         # Every result is feasible here, and a feasible result has a path.
-        eq = _equalise(sc, [cast(PHPath, r.path) for r in results], known, repairs)
+        eq = assign([cast(PHPath, r.path) for r in results])
         if isinstance(eq, str):
             return _infeasible(sc, results, repairs, eq)
         paths, speeds, arrival = eq
@@ -79,33 +85,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
         if not moved:
             break
     # No inter-collision: certified pairwise separations, repaired pairwise.
-    seps = _separations(paths, speeds)
-    for _round in range(sc.n):
-        if sc.n < 2 or seps.min() >= sc.d_sep:
-            break
-        pi, pj = np.unravel_index(int(np.argmin(seps)), seps.shape)
-        fixed = False
-        for v in (int(max(pi, pj)), int(min(pi, pj))):
-            other = int(pj) if v == int(pi) else int(pi)
-            avoid = _avoidance_obstacle(sc, paths, speeds, v, other)
-            # Take the first alternative that separates the pair without
-            # making any other pair worse; else the best improvement seen.
-            best_alt: tuple[float, str, list[PHPath], np.ndarray] | None = None
-            for how, q in _reshapes(sc, v, paths[v], known[v], replan=_round < 3, avoid=avoid):
-                trial = paths[:v] + [q] + paths[v + 1 :]
-                s2 = _replace_row(seps, v, trial, speeds)
-                if s2[pi, pj] >= sc.d_sep and s2.min() >= min(seps.min(), sc.d_sep):
-                    best_alt = (math.inf, how, trial, s2)
-                    break
-                if s2.min() > seps.min() and (best_alt is None or s2.min() > best_alt[0]):
-                    best_alt = (float(s2.min()), how, trial, s2)
-            if best_alt is not None:
-                _, how, paths, s2 = best_alt
-                repairs.append(f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} {how}")
-                seps, fixed = s2, True
-                break
-        if not fixed:
-            break
+    paths, speeds, arrival, seps = deconflict(sc, paths, speeds, arrival, known, repairs, assign)
     def clearance(i: int) -> float:
         # Real obstacles only (the moving ones in time), not their stand-ins.
         c = min_path_clearance(paths[i], sc.obstacles)
@@ -116,7 +96,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     vehicles = tuple(
         VehiclePlan(i, paths[i], speeds[i], results[i], clearance(i), paths[i].max_curvature) for i in range(sc.n)
     )
-    ok = bool(sc.n < 2 or seps.min() >= sc.d_sep)
+    ok = bool(sc.n < 2 or bool(clear_mask(seps[np.triu_indices(sc.n, 1)], sc.d_sep, max(p.length for p in paths)).all()))
     reason = None if ok else f"minimum separation {seps.min():.4g} m < d_sep = {sc.d_sep} m could not be repaired"
     # Moving obstacles, at the final speeds (which may differ from cruise).
     for veh in vehicles:

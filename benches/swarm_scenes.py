@@ -1,0 +1,93 @@
+"""Fair swarm scenes of the kinds operators fly: head-on swaps, crossings,
+convergences, line-abreast transits through obstacle fields. Each has room
+(vehicles start and end at least 2 d_sep apart, obstacles leave lanes) and
+a known feasible solution exists (an offset or a sidestep within the speed
+bounds). Seeded and deterministic: ``scenes(seed)`` yields (name, scenario)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+import numpy as np
+
+import phfast
+from phfast import Circle, Pose, SwarmScenario
+
+COMMON = dict(speed=15.0, v_min=9.0, v_max=21.0, kappa_max=0.05, d_safe=2.0, d_sep=5.0)
+
+
+def swap(offset: float) -> SwarmScenario:
+    """Two UAVs swapping sides head-on, ``offset`` m apart laterally."""
+    s = (Pose(0, 0, 0), Pose(400, offset, math.pi))
+    g = (Pose(400, 0, 0), Pose(0, offset, math.pi))
+    return SwarmScenario(s, g, name=f"swap {offset:g} m", **COMMON)
+
+
+def crossing(n: int, spacing: float = 25.0, angle_deg: float = 90.0) -> SwarmScenario:
+    """Two groups of ``n`` in line abreast crossing at ``angle_deg``."""
+    a = phfast.formation((-200, 0), (200, 0), n, spacing)
+    h = math.radians(angle_deg)
+    c, s = math.cos(h), math.sin(h)
+    b0 = (-200 * c, -200 * s)
+    b1 = (200 * c, 200 * s)
+    b = phfast.formation(b0, b1, n, spacing)
+    return SwarmScenario(a[0] + b[0], a[1] + b[1], name=f"crossing {n}+{n} at {angle_deg:g} deg", **COMMON)
+
+
+def convergence(n: int, spread: float = 60.0, spacing: float = 12.0) -> SwarmScenario:
+    """``n`` UAVs from a wide arc converging to a tight line abreast."""
+    starts, goals = [], []
+    for i in range(n):
+        a = math.radians(-40 + 80 * i / max(1, n - 1))
+        starts.append(Pose(-400 * math.cos(a), spread * n * math.sin(a) / 2, 0.0))
+        goals.append(Pose(0.0, (i - (n - 1) / 2) * spacing, 0.0))
+    return SwarmScenario(tuple(starts), tuple(goals), name=f"convergence {n}", **COMMON)
+
+
+def transit(n: int, n_obstacles: int, seed: int) -> SwarmScenario:
+    """``n`` UAVs in line abreast over 400 m through random circles."""
+    starts, goals = phfast.formation((0, 0), (0, 400), n, 25.0)
+    rng = np.random.default_rng(seed)
+    obs: list[Circle] = []
+    half = 12.5 * n + 40
+    tries = 0
+    while len(obs) < n_obstacles and tries < 10_000:
+        tries += 1
+        c = (float(rng.uniform(-half, half)), float(rng.uniform(60, 340)))
+        r = float(rng.uniform(2, 5))
+        if all(math.hypot(c[0] - o.center[0], c[1] - o.center[1]) > r + o.radius + 20 for o in obs):
+            obs.append(Circle(c, r))
+    return SwarmScenario(starts, goals, obstacles=tuple(obs), name=f"transit {n} x {n_obstacles} (seed {seed})", **COMMON)
+
+
+def scenes(seed: int = 0) -> Iterator[tuple[str, SwarmScenario]]:
+    for off in (0.0, 2.0, 4.0, 6.0, 10.0):
+        sc = swap(off)
+        yield sc.name, sc
+    for n in (1, 2, 3):
+        sc = crossing(n)
+        yield sc.name, sc
+    sc = crossing(2, angle_deg=45.0)
+    yield sc.name, sc
+    for n in (3, 5, 8):
+        sc = convergence(n)
+        yield sc.name, sc
+    for k in range(6):
+        sc = transit(2 + k % 5, 6 + 3 * k, seed + k)
+        yield sc.name, sc
+
+
+if __name__ == "__main__":
+    import time
+
+    ok = 0
+    total = 0
+    for name, sc in scenes():
+        t0 = time.perf_counter()
+        p = phfast.plan_swarm(sc)
+        dt = time.perf_counter() - t0
+        total += 1
+        ok += p.feasible
+        print(f"{name:40s} {'ok ' if p.feasible else 'NO '} {dt * 1e3:8.1f} ms  {p.reason or ''}"[:160])
+    print(f"{ok}/{total} feasible")
