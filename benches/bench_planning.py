@@ -36,18 +36,24 @@ def median_of(fn, k: int = 21) -> float:
     return float(np.median(_times(fn, k)))
 
 
-def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
-    """10 UAVs in line abreast (25 m apart) over 400 m, 20 random circular
-    obstacles (radius 2-5 m, 20 m apart) in a 400 m x 280 m field."""
-    starts, goals = phfast.formation((0, 0), (0, 400), 10, 25.0)
+def swarm_field(n: int, n_obstacles: int, seed: int = 1) -> phfast.SwarmScenario:
+    """``n`` UAVs in line abreast (25 m apart) over 400 m through random
+    circular obstacles (radius 2-5 m, 20 m apart) across the formation."""
+    starts, goals = phfast.formation((0, 0), (0, 400), n, 25.0)
     rng = np.random.default_rng(seed)
     obs: list[phfast.Circle] = []
-    while len(obs) < 20:
-        c = (float(rng.uniform(-200, 200)), float(rng.uniform(60, 340)))
+    half = max(200.0, 12.5 * n + 40)
+    while len(obs) < n_obstacles:
+        c = (float(rng.uniform(-half, half)), float(rng.uniform(60, 340)))
         r = float(rng.uniform(2, 5))
         if all(math.hypot(c[0] - o.center[0], c[1] - o.center[1]) > r + o.radius + 20 for o in obs):
             obs.append(phfast.Circle(c, r))
     return phfast.SwarmScenario(starts, goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=tuple(obs))
+
+
+def swarm_10_20(seed: int = 1) -> phfast.SwarmScenario:
+    """10 UAVs x 20 obstacles in a 400 m x 280 m field."""
+    return swarm_field(10, 20, seed)
 
 
 def one_obstacle_scenes(n: int = 40, seed: int = 7) -> list[tuple[phfast.Pose, phfast.Pose, object]]:
@@ -106,7 +112,17 @@ def main() -> None:
     paths = [phfast.PHPath.through_poses([s, (g.x + 30 * math.sin(i), g.y, g.heading)]) for i, (s, g) in enumerate(zip(starts, goals))]
     speeds = np.full(100, 15.0)
     t_sep = best_of(lambda: phfast.separation_matrix(paths, speeds), 3)
-    rows.append(("pairwise separation check, 100 UAVs (4950 certified pairs)", t_sep, 1.0))
+    t_sep_cut = best_of(lambda: phfast.separation_matrix(paths, speeds, cutoff=10.0), 3)
+    rows.append(("pairwise separation, 100 UAVs, all 4950 pairs certified", t_sep, math.nan))
+    rows.append(("pairwise separation check, 100 UAVs, broad phase (cutoff 2 d_sep = 10 m), same run", t_sep_cut, 0.01))
+    big_times, big_ok = [], 0
+    for seed in range(1, 6):
+        big = swarm_field(100, 50, seed=seed)
+        t0 = time.perf_counter()
+        big_ok += phfast.plan_swarm(big).feasible
+        big_times.append(time.perf_counter() - t0)
+    rows.append((f"offline plan, 100 UAVs x 50 obstacles, median of 5 fields ({big_ok}/5 feasible)", float(np.median(big_times)), 1.0))
+    rows.append(("  same, slowest of the 5 fields", float(np.max(big_times)), 1.0))
     pops = (phfast.Circle((12.5, 150), 4), phfast.Circle((-37.5, 230), 4), phfast.Circle((62.5, 300), 4))
     sw3 = phfast.SwarmScenario(sw.starts, sw.goals, speed=15, v_min=8, v_max=25, kappa_max=0.05, d_safe=2.0, d_sep=5.0, obstacles=sw.obstacles, popups=pops, sensor_range=30)
     p3 = phfast.plan_swarm(sw3)

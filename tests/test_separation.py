@@ -539,3 +539,22 @@ def test_separation_matrix_bad_speeds(speeds, match):
         phfast.separation_matrix([PA, PB], speeds)
     with pytest.raises(InvalidInputError, match="tol"):
         phfast.separation_matrix([PA, PB], [1.0, 1.0], tol=0.0)
+
+
+def test_separation_matrix_broad_phase_cutoff():
+    """With a cutoff, pairs within it are the certified values bit for bit;
+    the others are lower bounds above the cutoff (their boxes' distance)."""
+    import phfast
+
+    starts, goals = phfast.formation((0, 0), (0, 300), 12, 9.0)
+    paths = [phfast.PHPath.through_poses([s, (g.x + 6 * math.sin(i), g.y, g.heading)]) for i, (s, g) in enumerate(zip(starts, goals))]
+    speeds = np.linspace(12, 16, 12)
+    full = phfast.separation_matrix(paths, speeds)
+    cut = phfast.separation_matrix(paths, speeds, cutoff=10.0)
+    near = full <= 10.0
+    assert near.any() and (~near).any()
+    assert np.array_equal(cut[near], full[near])
+    off = ~near & np.isfinite(full)
+    assert np.all(cut[off] > 10.0) and np.all(cut[off] <= full[off] + 1e-12)
+    with pytest.raises(ValueError, match="cutoff"):
+        phfast.separation_matrix(paths, speeds, cutoff=-1.0)

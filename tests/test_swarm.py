@@ -306,7 +306,10 @@ def verify_plan(plan: SwarmPlan) -> dict:
             for j in range(i + 1, sc.n):
                 tol = (speeds[i] + speeds[j]) * DT / 2
                 assert plan.separations[i, j] <= sep[i, j] + 1e-6, (i, j)
-                assert plan.separations[i, j] >= sep[i, j] - tol - 1e-6, (i, j)
+                if plan.separations[i, j] <= 2 * sc.d_sep:  # certified below the broad phase's cutoff
+                    assert plan.separations[i, j] >= sep[i, j] - tol - 1e-6, (i, j)
+                else:  # a lower bound: the pair never comes within the cutoff
+                    assert sep[i, j] >= 2 * sc.d_sep - tol
     clear = assert_clearance(pos, sc.obstacles, sc.d_safe)
     for i, v in enumerate(plan.vehicles):
         if sc.obstacles:

@@ -17,10 +17,13 @@ from .reshape import lengthen_to
 from .scenario import SwarmScenario
 
 
-def _separations(paths: Sequence[PHPath], speeds: Sequence[float]) -> np.ndarray:
+def _separations(paths: Sequence[PHPath], speeds: Sequence[float], d_sep: float) -> np.ndarray:
+    """Certified pairwise separations (m), exact up to ``2 d_sep``; pairs
+    whose paths' boxes are farther apart get that box distance (a lower
+    bound above the cutoff: the broad phase)."""
     if len(paths) < 2:
         return np.full((len(paths), len(paths)), np.inf)
-    return _core.separation_matrix(list(paths), np.asarray(speeds, float))
+    return _core.separation_matrix(list(paths), np.asarray(speeds, float), cutoff=2.0 * d_sep)
 
 
 def _avoidance_obstacle(sc: SwarmScenario, paths: Sequence[PHPath], speeds: Sequence[float], v: int, other: int) -> Obstacle:
@@ -142,7 +145,7 @@ def deconflict(
     avoided stay in its obstacle list (``known``), so later re-plans keep
     them. Returns paths, speeds, arrival time and the separation matrix."""
     scale = max(p.length for p in paths)
-    seps = _separations(paths, speeds)
+    seps = _separations(paths, speeds, sc.d_sep)
     for _round in range(3 * sc.n):
         if sc.n < 2 or _conflicts(seps, sc.d_sep, scale) == 0:
             break
@@ -173,7 +176,7 @@ def deconflict(
             if isinstance(eq, str):
                 continue
             tp, ts, ta = eq
-            s2 = _separations(tp, ts)
+            s2 = _separations(tp, ts, sc.d_sep)
             if _better(s2, seps, sc.d_sep, scale):
                 known[v] = obs
                 repairs.append(

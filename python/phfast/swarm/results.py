@@ -38,7 +38,9 @@ class VehiclePlan:
 @dataclass(frozen=True)
 class SwarmPlan:
     """The cooperative plan: per-vehicle plans, the common arrival time (s),
-    the pairwise minimum separations (m, ``(n, n)``, inf on the diagonal),
+    the pairwise minimum separations (m, ``(n, n)``, inf on the diagonal;
+    certified up to ``2 d_sep``, a lower bound above it for pairs whose paths
+    never come that close),
     what was repaired, and whether everything holds (with the reason)."""
 
     scenario: SwarmScenario

@@ -58,6 +58,12 @@ impl Path {
         Ok(Path { segments, cum })
     }
 
+    /// Bounding box of every segment's control points (it contains the path).
+    pub fn control_box(&self) -> crate::geometry::Aabb {
+        let pts: Vec<crate::C> = self.segments.iter().flat_map(|q| q.control_points()).collect();
+        crate::geometry::Aabb::of_points(&pts)
+    }
+
     pub fn segments(&self) -> &[PlanarPH] {
         &self.segments
     }

@@ -139,16 +139,20 @@ pub fn timed_separation(
 
 /// Pairwise minimum separations (m) of vehicles flying ``paths`` at
 /// ``speeds`` (m/s), all starting together: a symmetric ``(n, n)`` array with
-/// ``inf`` on the diagonal. Pairs run in parallel without the GIL.
+/// ``inf`` on the diagonal. Pairs run in parallel without the GIL. With
+/// ``cutoff`` (m), pairs whose control-point boxes are farther apart get that
+/// box distance (a lower bound above the cutoff), not a certified search.
 #[pyfunction]
-#[pyo3(signature = (paths, speeds, tol = None))]
+#[pyo3(signature = (paths, speeds, tol = None, cutoff = None))]
 pub fn separation_matrix<'py>(
     py: Python<'py>,
     paths: &Bound<'py, PyAny>,
     speeds: &Bound<'py, PyAny>,
     tol: Option<&Bound<'py, PyAny>>,
+    cutoff: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let tol = convert::opt_positive(tol, "tol")?;
+    let cutoff = cutoff_arg(cutoff)?;
     let ps: Vec<Path> = paths
         .try_iter()
         .map_err(|_| type_error("paths must be a sequence of PHPath"))?
@@ -163,7 +167,24 @@ pub fn separation_matrix<'py>(
     let n = ps.len();
     let scale = ps.iter().map(path_scale).fold(1.0, f64::max);
     let tol = tolerance(tol, scale, "tol")?;
-    let pairs: Vec<(usize, usize)> = (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect();
+    // Broad phase: pairs whose control boxes are farther apart than the
+    // cutoff are never closer in space, let alone in time: their box
+    // distance is reported (a lower bound above the cutoff).
+    let boxes: Vec<_> = ps.iter().map(|p| p.control_box()).collect();
+    let mut m = vec![f64::INFINITY; n * n];
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let lb = boxes[i].distance(&boxes[j]);
+            match cutoff {
+                Some(c) if lb > c => {
+                    m[i * n + j] = lb;
+                    m[j * n + i] = lb;
+                }
+                _ => pairs.push((i, j)),
+            }
+        }
+    }
     let res = py.detach(|| {
         guarded(|| {
             batch::map_indexed(pairs.len(), |k| {
@@ -177,7 +198,6 @@ pub fn separation_matrix<'py>(
             })
         })
     })?;
-    let mut m = vec![f64::INFINITY; n * n];
     for (k, r) in res.into_iter().enumerate() {
         let d = core(|| r)?.distance;
         let (i, j) = pairs[k];
