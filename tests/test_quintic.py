@@ -293,8 +293,9 @@ def _check_max_curvature(c):
     kd = float(k[i])
     kmax, tmax = c.max_curvature, c.max_curvature_param
     assert 0.0 <= tmax <= 1.0
-    # Never below the sampled max by more than 1e-12 relative.
-    assert kmax >= kd * (1 - 1e-12)
+    # Never below the sampled max by more than 1e-12 relative, or than the
+    # reference's own rounding on a (near-)straight curve, ~1e-16 / length.
+    assert kmax >= kd * (1 - 1e-12) - 1e-13 / c.length
     # Not above it by more than the sampling error: between samples the
     # excess of a smooth maximum is <= h^2/8 max|kappa''| ~ max|Delta^2 kappa|/8;
     # we allow 2 max|Delta^2 kappa| (16x margin) + 1e-12 relative.

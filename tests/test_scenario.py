@@ -82,8 +82,14 @@ def _toml_blocks(text: str) -> list[str]:
     return re.findall(r"```toml\n(.*?)```", text, flags=re.S)
 
 
+def _is_swarm_block(block: str) -> bool:
+    """The README also documents the swarm format (tests/test_swarm_cli.py
+    loads those blocks): a swarm file has vehicles or a formation."""
+    return "[[vehicles]]" in block or "[formation]" in block or "vehicles" in block.split("[", 1)[0]
+
+
 def test_readme_examples_load_and_plan():
-    blocks = _toml_blocks((EXAMPLES / "README.md").read_text())
+    blocks = [b for b in _toml_blocks((EXAMPLES / "README.md").read_text()) if not _is_swarm_block(b)]
     assert len(blocks) >= 2
     for b in blocks:
         sc = loads_scenario(b, "README.md")

@@ -180,3 +180,35 @@ def test_line_abreast_transit_keeps_separation_through_an_obstacle_field():
     assert p.feasible, p.reason
     verify(p)
     assert all(Circle(o.center, o.radius) == o for o in sc.obstacles)
+
+
+def lateral_order_changes(plan, samples: int = 2001) -> int:
+    """How many sample times see the vehicles in another left-to-right order
+    than at take-off (northbound flights: order by x), from our own positions."""
+    T = plan.arrival_time
+    ts = np.linspace(0.0, T, samples)
+    x = np.array([own_points_at_length(v.path, v.speed * ts)[:, 0] for v in plan.vehicles])
+    first = np.argsort(x[:, 0])
+    return int(sum(np.any(np.argsort(x[:, k]) != first) for k in range(samples)))
+
+
+@pytest.mark.parametrize("n, k, seed", [(3, 9, 1), (4, 12, 2), (5, 15, 3)])
+def test_line_abreast_transits_keep_their_order(n, k, seed):
+    """The lane preference: each vehicle is planned on its side of its
+    neighbours' lanes when that costs at most 25 % more length, so these
+    transits keep their left-to-right order at every sampled time."""
+    p = plan_swarm(swarm_scenes.transit(n, k, seed))
+    assert p.feasible, p.reason
+    verify(p)
+    assert lateral_order_changes(p) == 0
+
+
+def test_without_the_lane_preference_the_order_changes():
+    """The same kind of scene planned as single vehicles (no lane walls)
+    crosses lanes: the preference is what keeps the order."""
+    from phfast.swarm import plan as swarm_plan
+
+    sc = swarm_scenes.transit(4, 12, 2)
+    p = swarm_plan._plan_swarm(sc, lanes=False)
+    assert p.feasible, p.reason
+    assert lateral_order_changes(p) > 0

@@ -1,21 +1,22 @@
 """Swarm scenario files (TOML), for ``phfast swarm``.
 
 Format (metres, seconds, degrees for headings; every key is checked, unknown
-keys are errors naming the key)::
+keys are errors naming the key; ``examples/README.md`` has the full table)::
 
     name = "pop-ups"
-    speed = 15.0          # cruise speed (m/s), within [v_min, v_max]
-    v_min = 8.0
-    v_max = 25.0
-    kappa_max = 0.05      # 1/m, optional
-    d_safe = 2.0          # m to obstacles
-    d_sep = 5.0           # m between vehicles
-    sensor_range = 30.0   # m, for pop-up obstacles
+    speed = 15.0          # cruise speed (m/s), within [v_min, v_max]; default 10
+    v_min = 8.0           # m/s, default 5
+    v_max = 25.0          # m/s, default 15
+    kappa_max = 0.05      # 1/m, optional (default: no bound)
+    d_safe = 2.0          # m to obstacles, default 0
+    d_sep = 5.0           # m between vehicles, default 0
+    sensor_range = 30.0   # m, for pop-up obstacles, default 10
+    arrival = "auto"      # "auto" (default), "length" or "speed"
 
     [formation]           # either a formation ...
     base = [0, 0]
     target = [0, 400]
-    n = 10
+    n = 6
     spacing = 25.0        # m, line abreast; arrival_spacing optional
 
     # [[vehicles]]        # ... or explicit vehicles
@@ -36,6 +37,10 @@ keys are errors naming the key)::
     [[moving]]            # known trajectories: velocity or waypoints
     shape = { type = "circle", center = [-80, 200], radius = 5 }
     velocity = [8, 0]     # m/s; or waypoints = [[t, x, y], ...] of the centre
+
+Errors are :class:`phfast.scenario.ScenarioError` (an ``InvalidInputError``)
+naming the file, the key path (``popups[2].radius``) or the line of a TOML
+syntax error.
 """
 
 from __future__ import annotations
@@ -49,10 +54,11 @@ from .errors import InvalidInputError
 from .geometry import MovingObstacle
 from .scenario import ScenarioError, _Checker, _describe, parse_toml, read_text
 from .swarm import SwarmScenario, formation
+from .swarm.scenario import ARRIVAL_MODES
 
 __all__ = ["load_swarm", "loads_swarm"]
 
-_TOP = ("name", "speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range",
+_TOP = ("name", "speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range", "arrival",
         "formation", "vehicles", "obstacles", "popups", "moving")
 _FORMATION = ("base", "target", "n", "spacing", "arrival_spacing")
 _VEHICLE = ("start", "goal")
@@ -73,6 +79,17 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
     if not isinstance(name, str):
         raise c.fail("name", f"must be a string, got {_describe(name)}")
     nums = {k: c.number(doc, k, "", required=False) for k in ("speed", "v_min", "v_max", "kappa_max", "d_safe", "d_sep", "sensor_range")}
+    arrival = c.choice(doc, "arrival", ARRIVAL_MODES, "auto")
+    # The ranges, checked here so that the error names the key.
+    for k, unit in (("speed", "m/s"), ("v_min", "m/s"), ("v_max", "m/s"), ("sensor_range", "m"), ("kappa_max", "1/m")):
+        v = nums[k]
+        if v is not None and not v > 0:
+            extra = "; leave it out for no curvature bound" if k == "kappa_max" else ""
+            raise c.fail(k, f"must be > 0 ({unit}), got {v:g}{extra}")
+    for k in ("d_safe", "d_sep"):
+        v = nums[k]
+        if v is not None and not v >= 0:
+            raise c.fail(k, f"must be >= 0 (m), got {v:g}")
     if ("formation" in doc) == ("vehicles" in doc):
         raise c.fail("formation", "give exactly one of [formation] or [[vehicles]]")
     starts: Sequence[Pose]
@@ -89,7 +106,10 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
             raise c.fail("formation.n", f"must be an integer >= 1, got {_describe(n)}")
         spacing = c.number(f, "spacing", "formation")
         arr = c.number(f, "arrival_spacing", "formation", required=False)
-        starts, goals = formation(base, target, n, spacing, arr)
+        try:
+            starts, goals = formation(base, target, n, spacing, arr)
+        except (InvalidInputError, TypeError) as e:
+            raise c.fail("formation", str(e)) from None
     else:
         raw = doc["vehicles"]
         if not isinstance(raw, list) or not raw:
@@ -101,6 +121,8 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
             sub = {k: t[k] for k in _VEHICLE if k in t}
             starts.append(_pose(c, sub, "start", f"vehicles[{i}]"))
             goals.append(_pose(c, sub, "goal", f"vehicles[{i}]"))
+            if (starts[-1].x, starts[-1].y) == (goals[-1].x, goals[-1].y):
+                raise c.fail(f"vehicles[{i}].goal", f"coincides with its start at ({starts[-1].x:g}, {starts[-1].y:g})")
     moving = []
     raw_m = doc.get("moving", [])
     if not isinstance(raw_m, list):
@@ -138,11 +160,13 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
         return SwarmScenario(
             tuple(starts), tuple(goals),
             obstacles=_obstacles(c, doc, "obstacles"), popups=_obstacles(c, doc, "popups"),
-            moving=tuple(moving), name=name, **kwargs,
+            moving=tuple(moving), name=name, arrival=arrival, **kwargs,
         )
     except ScenarioError:
         raise
     except (InvalidInputError, TypeError) as e:
+        # Cross-key problems (speed outside [v_min, v_max]): the message
+        # names the keys.
         raise c.fail(None, str(e)) from None
 
 

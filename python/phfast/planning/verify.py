@@ -5,7 +5,18 @@ swarm and the tests.
   is ``> 0`` (touching is a contact, also with ``d_safe = 0``) and
   ``>= d_safe - CLEAR_RTOL * scale``, ``scale = max(1 m, path length)``: the
   root solver's precision, relative to the scene, nothing looser.
+* **Separation** (m), the same rule between two vehicles: their certified
+  minimum distance is ``> 0`` (touching is a collision, also with
+  ``d_sep = 0``) and ``>= d_sep - CLEAR_RTOL * scale``,
+  ``scale = max(1 m, longest path length)``: :func:`is_separated`.
 * **Curvature** (1/m): ``max |kappa| <= kappa_max * (1 + KAPPA_RTOL)``.
+
+Accept / reject decisions on distances go through :func:`is_clear` /
+:func:`clear_mask` / :func:`is_separated` / :func:`separated_mask` (the
+flight simulation, ``phfast.swarm.simulate``, uses nothing else), so a plan
+and its flight agree on every boundary. The scale is the path length the
+plan uses: a vehicle's own path for its clearance, the longest path of the
+swarm for separations.
 """
 
 from __future__ import annotations
@@ -25,6 +36,8 @@ __all__ = [
     "KAPPA_RTOL",
     "is_clear",
     "clear_mask",
+    "is_separated",
+    "separated_mask",
     "kappa_mask",
     "min_path_clearance",
     "check_path",
@@ -45,6 +58,19 @@ def is_clear(clearance: float, d_safe: float, scale: float) -> bool:
 def clear_mask(clearance: np.ndarray, d_safe: float, scale: float) -> np.ndarray:
     """:func:`is_clear` over an array of clearances."""
     return (clearance > 0.0) & (clearance >= d_safe - CLEAR_RTOL * max(1.0, scale))
+
+
+def is_separated(distance: float, d_sep: float, scale: float) -> bool:
+    """Whether a minimum distance (m) between two vehicles satisfies
+    ``d_sep`` (m) on a scene of size ``scale`` (m): ``distance > 0`` and
+    ``distance >= d_sep - CLEAR_RTOL * max(1, scale)`` (the rule above)."""
+    return distance > 0.0 and distance >= d_sep - CLEAR_RTOL * max(1.0, scale)
+
+
+def separated_mask(distance: np.ndarray, d_sep: float, scale: float) -> np.ndarray:
+    """:func:`is_separated` over an array of distances."""
+    d = np.asarray(distance, dtype=float)
+    return (d > 0.0) & (d >= d_sep - CLEAR_RTOL * max(1.0, scale))
 
 
 def kappa_mask(kappa: np.ndarray, kappa_max: float | None) -> np.ndarray:

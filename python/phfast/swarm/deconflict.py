@@ -83,11 +83,17 @@ def _conflicts(seps: np.ndarray, d_sep: float, scale: float) -> int:
     return int(np.count_nonzero(~clear_mask(seps[iu], d_sep, scale)))
 
 
+def _deficit(seps: np.ndarray, d_sep: float) -> float:
+    """Summed shortfall (m) of the pairs below d_sep."""
+    iu = np.triu_indices(len(seps), 1)
+    return float(np.maximum(d_sep - seps[iu], 0.0).sum()) if len(seps) > 1 else 0.0
+
+
 def _better(new: np.ndarray, old: np.ndarray, d_sep: float, scale: float) -> bool:
-    """Fewer conflicting pairs, or as many and a minimum separation larger by
+    """Fewer conflicting pairs, or as many and a summed shortfall smaller by
     a margin (1e-3 d_sep: a no-op reshape of a straight path does not count)."""
     a, b = _conflicts(new, d_sep, scale), _conflicts(old, d_sep, scale)
-    return a < b or (a == b and float(new.min()) > float(old.min()) + 1e-3 * max(d_sep, 1e-9 * scale))
+    return a < b or (a == b and _deficit(new, d_sep) < _deficit(old, d_sep) - 1e-3 * max(d_sep, 1e-9 * scale))
 
 
 def neighbour_standins(
@@ -113,10 +119,13 @@ def neighbour_standins(
     return out
 
 
+_SMALL_SIDESTEP = 1.25  # a sidestep adding at most this factor to the path is taken at once
+
+
 def _SIDESTEPS(pi: int, pj: int):
     """The sidestep attempts in order: the later vehicle, then the earlier;
-    stand-ins grown x1, x1.6, x2.5; the default planner, then the search."""
-    for grow in (1.0, 1.6, 2.5):
+    stand-ins grown x1, x1.6, x2.5, x4; the default planner, then the search."""
+    for grow in (1.0, 1.6, 2.5, 4.0):
         for rule in (None, "search"):
             for v in (max(pi, pj), min(pi, pj)):
                 yield v, grow, rule
@@ -141,7 +150,7 @@ def deconflict(
        (``assign``) and every separation re-certified.
 
     A change is kept only if it lowers the number of conflicting pairs, or
-    keeps it and raises the minimum separation. Stand-ins a vehicle has
+    keeps it and lowers their summed shortfall below d_sep. Stand-ins a vehicle has
     avoided stay in its obstacle list (``known``), so later re-plans keep
     them. Returns paths, speeds, arrival time and the separation matrix."""
     scale = max(p.length for p in paths)
@@ -163,7 +172,10 @@ def deconflict(
                 break
         if done:
             continue
-        for v, grow, rule in _SIDESTEPS(pi, pj):  # sidestep around the neighbours' stand-ins
+        # Sidesteps around the neighbours' stand-ins: the first one that helps
+        # and adds at most a quarter to the path wins; else the shortest that helps.
+        best: tuple[float, int, list[Obstacle], PHPath, tuple, np.ndarray, int] | None = None
+        for v, grow, rule in _SIDESTEPS(pi, pj):
             stand = neighbour_standins(sc, paths, speeds, v, grow)
             if not stand:
                 continue
@@ -175,16 +187,22 @@ def deconflict(
             eq = assign(paths[:v] + [r.path] + paths[v + 1 :])
             if isinstance(eq, str):
                 continue
-            tp, ts, ta = eq
-            s2 = _separations(tp, ts, sc.d_sep)
-            if _better(s2, seps, sc.d_sep, scale):
-                known[v] = obs
-                repairs.append(
-                    f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} sidestepped "
-                    f"around {len(stand)} neighbour stand-in(s): {paths[v].length:.6g} m -> {r.path.length:.6g} m"
-                )
-                paths, speeds, arrival, seps, done = tp, ts, ta, s2, True
+            s2 = _separations(eq[0], eq[1], sc.d_sep)
+            if not _better(s2, seps, sc.d_sep, scale):
+                continue
+            extra = r.path.length / paths[v].length
+            if best is None or extra < best[0]:
+                best = (extra, v, obs, r.path, eq, s2, len(stand))
+            if extra <= _SMALL_SIDESTEP:
                 break
+        if best is not None:
+            _, v, obs, new_path, (tp, ts, ta), s2, k = best
+            known[v] = obs
+            repairs.append(
+                f"vehicles {pi},{pj}: separation {seps[pi, pj]:.4g} m < d_sep; vehicle {v} sidestepped "
+                f"around {k} neighbour stand-in(s): {paths[v].length:.6g} m -> {new_path.length:.6g} m"
+            )
+            paths, speeds, arrival, seps, done = tp, ts, ta, s2, True
         if not done:
             break
     return paths, speeds, arrival, seps

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import cast
@@ -9,7 +10,7 @@ from typing import cast
 import numpy as np
 
 from .._core import PHPath
-from ..geometry import Obstacle, moving_clearance
+from ..geometry import Obstacle, Rectangle, moving_clearance
 from ..planning import PlanResult, min_path_clearance, plan
 from ..planning.verify import clear_mask
 from .arrival import assign_arrival
@@ -34,14 +35,71 @@ def _virtual_obstacles(sc: SwarmScenario, path: PHPath, speed: float, known: lis
     return extra
 
 
-def _plan_vehicle(sc: SwarmScenario, i: int, obstacles: list[Obstacle]) -> PlanResult:
-    return plan(sc.starts[i], sc.goals[i], obstacles, sc.kappa_max, sc.d_safe, "auto")
+_LANE_COST = 1.25  # a path kept in its lane may be at most this factor longer
+
+
+def _lane_guards(sc: SwarmScenario, i: int) -> list[Obstacle]:
+    """Thin walls along the other vehicles' straight lanes (start -> goal)
+    that do not cross vehicle ``i``'s own, the two nearest: planning around
+    them keeps ``i`` on its side of its neighbours, so line-abreast flights
+    keep their order. The walls stop short of the lanes' ends by ``d_sep +
+    d_safe`` (room to join)."""
+    a0, a1 = sc.starts[i].position, sc.goals[i].position
+    mid = ((a0[0] + a1[0]) / 2, (a0[1] + a1[1]) / 2)
+    walls: list[tuple[float, Obstacle]] = []
+    for j in range(sc.n):
+        if j == i:
+            continue
+        b0, b1 = sc.starts[j].position, sc.goals[j].position
+        length = math.dist(b0, b1) - 2 * (sc.d_sep + sc.d_safe)
+        if length <= 0 or _segments_cross(a0, a1, b0, b1):
+            continue
+        centre = ((b0[0] + b1[0]) / 2, (b0[1] + b1[1]) / 2)
+        wall = Rectangle(centre, length, 1e-3, math.atan2(b1[1] - b0[1], b1[0] - b0[0]))
+        walls.append((wall.distance_to(mid), wall))
+    # The nearest lanes only: the immediate neighbours hold the order.
+    return [w for _, w in sorted(walls, key=lambda x: x[0])[:2]]
+
+
+def _segments_cross(a0, a1, b0, b1) -> bool:
+    def side(p, q, r) -> float:
+        return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+
+    return side(a0, a1, b0) * side(a0, a1, b1) <= 0 and side(b0, b1, a0) * side(b0, b1, a1) <= 0
+
+
+def _plan_vehicle(sc: SwarmScenario, i: int, obstacles: list[Obstacle], lanes: bool = True) -> PlanResult:
+    """Vehicle ``i``'s own path: kept on its side of the other lanes
+    (:func:`_lane_guards`, if ``lanes``) when that costs at most 25 % more
+    length, else without that preference."""
+    free = plan(sc.starts[i], sc.goals[i], obstacles, sc.kappa_max, sc.d_safe, "auto")
+    if lanes and sc.n > 1:
+        guarded = plan(sc.starts[i], sc.goals[i], obstacles + _lane_guards(sc, i), sc.kappa_max, sc.d_safe, "auto")
+        # The lane preference may cost a little length, not a detour.
+        if guarded.feasible and (not free.feasible or guarded.length <= _LANE_COST * free.length):
+            return guarded
+    return free
 
 
 def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None = None) -> SwarmPlan:
-    """Offline cooperative plan (see the module docstring)."""
+    """Offline cooperative plan (see the package docstring). Each vehicle's
+    own path is first planned on its side of its neighbours' lanes
+    (:func:`_lane_guards`, so a line abreast keeps its order); when that plan
+    cannot be made conflict-free, the whole plan is made again without the
+    lane preference."""
     if not isinstance(scenario, SwarmScenario):
         raise TypeError(f"scenario must be a SwarmScenario, got {type(scenario).__name__}")
+    first = _plan_swarm(scenario, lanes=True)
+    if first.feasible or scenario.n < 2:
+        return first
+    second = _plan_swarm(scenario, lanes=False)
+    if second.feasible:
+        note = f"planned again without the lane preference: {first.reason}"
+        return dataclasses.replace(second, repairs=(note,) + second.repairs)
+    return first
+
+
+def _plan_swarm(scenario: SwarmScenario, lanes: bool) -> SwarmPlan:
     sc = scenario
     repairs: list[str] = []
     known: list[list[Obstacle]] = [list(sc.obstacles) for _ in range(sc.n)]
@@ -54,7 +112,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
     for _round in range(4):
         results = []
         for i in range(sc.n):
-            r = _plan_vehicle(sc, i, known[i])
+            r = _plan_vehicle(sc, i, known[i], lanes)
             # Moving obstacles: re-plan around their stand-ins (a few rounds).
             for _ in range(3):
                 if not sc.moving or r.path is None:
@@ -64,7 +122,7 @@ def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None =
                     break
                 known[i] = known[i] + extra
                 repairs.append(f"vehicle {i}: re-planned around {len(extra)} moving obstacle(s)")
-                r = _plan_vehicle(sc, i, known[i])
+                r = _plan_vehicle(sc, i, known[i], lanes)
             results.append(r)
         bad = [i for i, r in enumerate(results) if not r.feasible]
         if bad:

@@ -34,6 +34,13 @@ class VehiclePlan:
     def arrival_time(self) -> float:
         return self.path.length / self.speed
 
+    def __repr__(self) -> str:
+        return (
+            f"VehiclePlan(vehicle {self.index}, {self.length:.4g} m at {self.speed:.4g} m/s, "
+            f"arrival {self.arrival_time:.4g} s, clearance {self.min_clearance:.4g} m, "
+            f"max curvature {self.max_curvature:.4g} 1/m)"
+        )
+
 
 @dataclass(frozen=True)
 class SwarmPlan:
@@ -54,6 +61,22 @@ class SwarmPlan:
     @property
     def min_separation(self) -> float:
         return float(self.separations.min()) if self.scenario.n > 1 else math.inf
+
+    def __repr__(self) -> str:
+        n = len(self.vehicles)
+        if self.feasible:
+            verdict = "feasible"
+        else:
+            why = self.reason or "?"
+            verdict = f"infeasible: {why if len(why) <= 60 else why[:57] + '...'}"
+        k = len(self.repairs)
+        parts = [f"{n} vehicle{'s' if n != 1 else ''}", verdict]
+        if math.isfinite(self.arrival_time):
+            parts.append(f"arrival {self.arrival_time:.4g} s")
+        if self.scenario.n > 1 and self.separations.size:
+            parts.append(f"min separation {float(self.separations.min()):.4g} m")
+        parts.append(f"{k} repair{'s' if k != 1 else ''}")
+        return f"SwarmPlan({', '.join(parts)})"
 
     def summary(self) -> dict[str, Any]:
         return {

@@ -3,64 +3,259 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import numbers
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any, Union
 
 import numpy as np
 
 from .._core import Pose
 from ..errors import InvalidInputError
-from ..geometry import MovingObstacle, Obstacle, as_obstacle
+from ..geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle
 
-__all__ = ["SwarmScenario", "formation"]
+__all__ = ["ARRIVAL_MODES", "PosesLike", "SwarmScenario", "formation"]
+
+#: The values of ``SwarmScenario.arrival``.
+ARRIVAL_MODES = ("auto", "length", "speed")
+
+#: What ``starts`` and ``goals`` accept: poses, ``(x, y, heading)`` triples
+#: (m, m, rad), or an ``(N, 3)`` array of them.
+PosesLike = Union[Sequence[Pose], Sequence[Sequence[float]], np.ndarray]
 
 
-@dataclass(frozen=True)
+def _is_real(v: Any) -> bool:
+    return isinstance(v, (numbers.Real, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+
+
+def _describe(v: Any) -> str:
+    return f"{type(v).__name__} {v!r}"
+
+
+def _number(v: Any, name: str, what: str) -> float:
+    """A finite real number; booleans are refused (InvalidInputError, as a
+    value that is not a number of the problem), other types are TypeError."""
+    if isinstance(v, (bool, np.bool_)):
+        raise InvalidInputError(f"{name} must be {what}, got the boolean {v!r}")
+    if not _is_real(v):
+        raise TypeError(f"{name} must be {what}, got {_describe(v)}")
+    x = float(v)
+    if not math.isfinite(x):
+        raise InvalidInputError(f"{name} must be {what}, got {x!r}")
+    return x
+
+
+def _pose(p: Any, name: str) -> Pose:
+    if isinstance(p, Pose):
+        return p
+    if isinstance(p, (str, bytes)) or not hasattr(p, "__len__") or not hasattr(p, "__getitem__") or len(p) != 3:
+        raise TypeError(f"{name} must be a Pose or an (x, y, heading) triple (m, m, rad), got {_describe(p)}")
+    vals = [p[k] for k in range(3)]
+    for v in vals:
+        if not _is_real(v):
+            raise TypeError(f"{name} must hold three real numbers (x m, y m, heading rad), got {p!r}")
+    x, y, h = (float(v) for v in vals)
+    if not all(math.isfinite(v) for v in (x, y, h)):
+        raise InvalidInputError(f"{name} must be finite, got {p!r}")
+    return Pose(x, y, h)
+
+
+def _poses(value: Any, name: str) -> tuple[Pose, ...]:
+    """``starts`` / ``goals`` as a tuple of poses (see :data:`PosesLike`)."""
+    if isinstance(value, np.ndarray):
+        if value.dtype == np.bool_ or not (np.issubdtype(value.dtype, np.number) and not np.iscomplexobj(value)):
+            raise TypeError(f"{name} must be a real (N, 3) array of x m, y m, heading rad, got dtype {value.dtype}")
+        if value.ndim != 2 or value.shape[1] != 3:
+            raise InvalidInputError(f"{name} must have shape (N, 3) (x m, y m, heading rad), got {value.shape}")
+        arr = value.astype(float)
+        bad = np.argwhere(~np.isfinite(arr))
+        if len(bad):
+            i = int(bad[0][0])
+            raise InvalidInputError(f"{name}[{i}] must be finite, got {arr[i].tolist()}")
+        return tuple(Pose(float(x), float(y), float(h)) for x, y, h in arr)
+    if value is None or isinstance(value, (str, bytes, Pose)) or not isinstance(value, Iterable):
+        raise TypeError(
+            f"{name} must be a sequence of Pose or (x, y, heading) triples, or an (N, 3) array, got {_describe(value)}"
+        )
+    return tuple(_pose(p, f"{name}[{i}]") for i, p in enumerate(value))
+
+
+def _obstacles(value: Any, name: str) -> tuple[Obstacle, ...]:
+    if value is None or isinstance(value, (str, bytes, Circle, Rectangle, Polygon)) or not isinstance(value, Iterable):
+        raise TypeError(f"{name} must be a sequence of obstacles, got {_describe(value)}")
+    out = []
+    for i, o in enumerate(value):
+        try:
+            out.append(as_obstacle(o))
+        except TypeError as e:
+            raise TypeError(f"{name}[{i}]: {e}") from None
+        except InvalidInputError as e:
+            raise InvalidInputError(f"{name}[{i}]: {e}") from None
+    return tuple(out)
+
+
+def _moving(value: Any) -> tuple[MovingObstacle, ...]:
+    if value is None or isinstance(value, (str, bytes, MovingObstacle)) or not isinstance(value, Iterable):
+        raise TypeError(f"moving must be a sequence of MovingObstacle, got {_describe(value)}")
+    out = []
+    for i, m in enumerate(value):
+        if not isinstance(m, MovingObstacle):
+            raise TypeError(f"moving[{i}]: must be a MovingObstacle, got {type(m).__name__}")
+        out.append(m)
+    return tuple(out)
+
+
+def _obstacle_summary(o: Obstacle) -> dict[str, Any]:
+    if isinstance(o, Circle):
+        return {"type": "circle", "center_m": list(o.center), "radius_m": o.radius}
+    if isinstance(o, Rectangle):
+        return {"type": "rectangle", "center_m": list(o.center), "width_m": o.width, "height_m": o.height,
+                "angle_rad": o.angle, "rounding_m": o.rounding}
+    return {"type": "polygon", "vertices_m": [list(v) for v in o.vertices], "rounding_m": o.rounding}
+
+
+@dataclass(frozen=True, init=False)
 class SwarmScenario:
-    """The swarm problem. ``starts``/``goals``: one pose per vehicle;
-    ``speed`` the cruise speed and ``[v_min, v_max]`` its bounds (m/s);
-    ``obstacles`` known before take-off; ``popups`` unknown until a vehicle's
-    sensor (range ``sensor_range``, m) reaches them; ``moving`` obstacles
-    with known trajectories."""
+    """The swarm problem (units: metres, seconds, radians, 1/m).
+
+    * ``starts`` / ``goals``: one pose per vehicle: ``Pose`` objects,
+      ``(x, y, heading)`` triples (m, m, rad) or an ``(N, 3)`` float array;
+      stored as ``tuple[Pose, ...]``.
+    * ``speed``: the cruise speed (m/s), within ``[v_min, v_max]`` (m/s).
+    * ``kappa_max``: the curvature bound (1/m), or None for none.
+    * ``d_safe``: the distance every path keeps from the obstacles (m);
+      ``d_sep``: the minimum distance between any two vehicles (m).
+    * ``obstacles``: known before take-off; ``popups``: unknown until a
+      vehicle's sensor (range ``sensor_range``, m) reaches them; ``moving``:
+      obstacles with known trajectories (:class:`~phfast.MovingObstacle`).
+    * ``name``: a label for outputs.
+    * ``arrival``: how the common arrival time is reached:
+
+      - ``"auto"`` (default): a common arrival time reached by each
+        vehicle's own speed within ``[v_min, v_max]`` where possible,
+        lengthening only the vehicles whose speed range cannot reach it;
+      - ``"length"``: equal lengths flown at one speed (the paper's
+        framework: the shorter paths are lengthened to the longest);
+      - ``"speed"``: speeds only, no path is lengthened (no common time
+        within the speed bounds makes the plan infeasible).
+
+    Bad values raise ``TypeError`` (a wrong type) or ``InvalidInputError``
+    (a ``ValueError``: NaN, infinite, out of range), naming the argument and,
+    in a sequence, the index (``starts[1]``, ``popups[2]``)."""
 
     starts: tuple[Pose, ...]
     goals: tuple[Pose, ...]
-    speed: float = 10.0
-    v_min: float = 5.0
-    v_max: float = 15.0
-    kappa_max: float | None = None
-    d_safe: float = 0.0
-    d_sep: float = 0.0
-    obstacles: tuple[Obstacle, ...] = ()
-    popups: tuple[Obstacle, ...] = ()
-    moving: tuple[MovingObstacle, ...] = ()
-    sensor_range: float = 10.0
-    name: str = "swarm"
+    speed: float
+    v_min: float
+    v_max: float
+    kappa_max: float | None
+    d_safe: float
+    d_sep: float
+    obstacles: tuple[Obstacle, ...]
+    popups: tuple[Obstacle, ...]
+    moving: tuple[MovingObstacle, ...]
+    sensor_range: float
+    name: str
+    arrival: str
 
-    def __post_init__(self) -> None:
-        if len(self.starts) != len(self.goals):
-            raise InvalidInputError(f"{len(self.starts)} start poses but {len(self.goals)} goal poses")
-        if not self.starts:
-            raise InvalidInputError("a swarm needs at least one vehicle")
-        for name in ("speed", "v_min", "v_max", "sensor_range"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-                raise InvalidInputError(f"{name} must be a finite number > 0, got {v!r}")
-        if not (self.v_min <= self.speed <= self.v_max):
-            raise InvalidInputError(f"speed {self.speed} must lie in [v_min, v_max] = [{self.v_min}, {self.v_max}]")
-        for name in ("d_safe", "d_sep"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0):
-                raise InvalidInputError(f"{name} must be a finite number >= 0, got {v!r}")
-        object.__setattr__(self, "obstacles", tuple(as_obstacle(o) for o in self.obstacles))
-        object.__setattr__(self, "popups", tuple(as_obstacle(o) for o in self.popups))
-        for m in self.moving:
-            if not isinstance(m, MovingObstacle):
-                raise TypeError(f"moving obstacles must be MovingObstacle, got {type(m).__name__}")
+    def __init__(
+        self,
+        starts: PosesLike,
+        goals: PosesLike,
+        speed: float = 10.0,
+        v_min: float = 5.0,
+        v_max: float = 15.0,
+        kappa_max: float | None = None,
+        d_safe: float = 0.0,
+        d_sep: float = 0.0,
+        obstacles: Iterable[Obstacle] = (),
+        popups: Iterable[Obstacle] = (),
+        moving: Iterable[MovingObstacle] = (),
+        sensor_range: float = 10.0,
+        name: str = "swarm",
+        arrival: str = "auto",
+    ) -> None:
+        s = _poses(starts, "starts")
+        g = _poses(goals, "goals")
+        if len(s) != len(g):
+            raise InvalidInputError(f"{len(s)} start poses but {len(g)} goal poses")
+        if not s:
+            raise InvalidInputError("a swarm needs at least one vehicle (starts and goals are empty)")
+        for i, (a, b) in enumerate(zip(s, g)):
+            if a.x == b.x and a.y == b.y:
+                raise InvalidInputError(f"goals[{i}] coincides with starts[{i}] at {(a.x, a.y)}: vehicle {i} has nowhere to fly")
+        nums: dict[str, float] = {}
+        for key, v in (("speed", speed), ("v_min", v_min), ("v_max", v_max), ("sensor_range", sensor_range)):
+            nums[key] = _number(v, key, "a finite number > 0")
+            if not nums[key] > 0:
+                raise InvalidInputError(f"{key} must be a finite number > 0, got {v!r}")
+        for key, v in (("d_safe", d_safe), ("d_sep", d_sep)):
+            nums[key] = _number(v, key, "a finite number >= 0")
+            if not nums[key] >= 0:
+                raise InvalidInputError(f"{key} must be a finite number >= 0, got {v!r}")
+        if not (nums["v_min"] <= nums["speed"] <= nums["v_max"]):
+            raise InvalidInputError(
+                f"speed {speed} must lie in [v_min, v_max] = [{v_min}, {v_max}]"
+            )
+        k: float | None = None
+        if kappa_max is not None:
+            k = _number(kappa_max, "kappa_max", "a finite number > 0 (1/m) or None")
+            if not k > 0:
+                raise InvalidInputError(f"kappa_max must be a finite number > 0 (1/m) or None, got {kappa_max!r}")
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a string, got {_describe(name)}")
+        if not isinstance(arrival, str):
+            raise TypeError(f"arrival must be a string, one of {ARRIVAL_MODES}, got {_describe(arrival)}")
+        if arrival not in ARRIVAL_MODES:
+            raise InvalidInputError(f"arrival must be one of {ARRIVAL_MODES}, got {arrival!r}")
+        values: dict[str, Any] = {
+            "starts": s, "goals": g, **nums, "kappa_max": k,
+            "obstacles": _obstacles(obstacles, "obstacles"), "popups": _obstacles(popups, "popups"),
+            "moving": _moving(moving), "name": name, "arrival": arrival,
+        }
+        for key, v in values.items():
+            object.__setattr__(self, key, v)
 
     @property
     def n(self) -> int:
+        """The number of vehicles."""
         return len(self.starts)
+
+    def summary(self) -> dict[str, Any]:
+        """The scenario as plain data (JSON-ready; units in the key names,
+        poses as ``[x m, y m, heading rad]``)."""
+
+        def moving(m: MovingObstacle) -> dict[str, Any]:
+            d: dict[str, Any] = {"shape": _obstacle_summary(m.shape)}
+            if m.velocity is not None:
+                d["velocity_mps"] = list(m.velocity)
+            else:
+                d["waypoints_s_m"] = [[t, p[0], p[1]] for t, p in (m.waypoints or ())]
+            return d
+
+        return {
+            "name": self.name,
+            "n": self.n,
+            "starts": [[p.x, p.y, p.heading] for p in self.starts],
+            "goals": [[p.x, p.y, p.heading] for p in self.goals],
+            "speed_mps": self.speed,
+            "v_min_mps": self.v_min,
+            "v_max_mps": self.v_max,
+            "kappa_max_per_m": self.kappa_max,
+            "d_safe_m": self.d_safe,
+            "d_sep_m": self.d_sep,
+            "sensor_range_m": self.sensor_range,
+            "arrival": self.arrival,
+            "obstacles": [_obstacle_summary(o) for o in self.obstacles],
+            "popups": [_obstacle_summary(o) for o in self.popups],
+            "moving": [moving(m) for m in self.moving],
+        }
+
+
+def _xy(value: Any, name: str) -> tuple[float, float]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise TypeError(f"{name} must be an (x, y) pair (m), got {_describe(value)}")
+    return (_number(value[0], f"{name}[0]", "a finite number (m)"), _number(value[1], f"{name}[1]", "a finite number (m)"))
 
 
 def formation(
@@ -68,17 +263,19 @@ def formation(
 ) -> tuple[tuple[Pose, ...], tuple[Pose, ...]]:
     """Start poses in a line abreast at ``base`` and final poses in a line
     abreast at ``target`` (both perpendicular to base -> target, ``spacing``
-    metres apart), all headed from base to target."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+    metres apart; ``arrival_spacing`` at the target, default ``spacing``),
+    all headed from base to target."""
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InvalidInputError(f"n must be an integer >= 1, got {n!r}")
-    bx, by = float(base[0]), float(base[1])
-    tx, ty = float(target[0]), float(target[1])
+    bx, by = _xy(base, "base")
+    tx, ty = _xy(target, "target")
+    sp = _number(spacing, "spacing", "a finite number (m)")
+    arr = sp if arrival_spacing is None else _number(arrival_spacing, "arrival_spacing", "a finite number (m) or None")
     if bx == tx and by == ty:
         raise InvalidInputError(f"base and target coincide at {(bx, by)}: the heading is undefined")
     h = math.atan2(ty - by, tx - bx)
     nx, ny = -math.sin(h), math.cos(h)
-    arr = spacing if arrival_spacing is None else arrival_spacing
-    offs = (np.arange(n) - (n - 1) / 2)
-    starts = tuple(Pose(bx + o * spacing * nx, by + o * spacing * ny, h) for o in offs)
+    offs = np.arange(int(n)) - (int(n) - 1) / 2
+    starts = tuple(Pose(bx + o * sp * nx, by + o * sp * ny, h) for o in offs)
     goals = tuple(Pose(tx + o * arr * nx, ty + o * arr * ny, h) for o in offs)
     return starts, goals
