@@ -6,6 +6,7 @@ bounds). Seeded and deterministic: ``scenes(seed)`` yields (name, scenario)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterator
 
@@ -91,3 +92,47 @@ if __name__ == "__main__":
         ok += p.feasible
         print(f"{name:40s} {'ok ' if p.feasible else 'NO '} {dt * 1e3:8.1f} ms  {p.reason or ''}"[:160])
     print(f"{ok}/{total} feasible")
+
+
+def popup_flight(n: int, n_popups: int, seed: int, moving: bool = False) -> SwarmScenario:
+    """``n`` UAVs in line abreast over 400 m; ``n_popups`` pop-up circles
+    (radius 3-5 m) on random vehicles' lanes between 120 and 320 m, at least
+    60 m apart along the way; optionally a circle crossing the formation."""
+    starts, goals = phfast.formation((0, 0), (0, 400), n, 25.0)
+    rng = np.random.default_rng(seed)
+    pops: list[Circle] = []
+    ys = rng.permutation(np.arange(120.0, 321.0, 60.0))[:n_popups]
+    for y in ys:
+        lane = starts[int(rng.integers(n))].x
+        pops.append(Circle((float(lane + rng.uniform(-3, 3)), float(y)), float(rng.uniform(3, 5))))
+    mov: tuple[phfast.MovingObstacle, ...] = ()
+    if moving:
+        half = 12.5 * n + 60
+        mov = (phfast.MovingObstacle(Circle((-half, 200.0), 4.0), velocity=(2 * half / 26.0, 0.0)),)
+    return SwarmScenario(starts, goals, popups=tuple(pops), moving=mov, sensor_range=40.0,
+                         name=f"pop-ups {n} UAVs x {len(pops)}{' + moving' if moving else ''} (seed {seed})", **COMMON)
+
+
+def popup_scenes(count: int = 20, seed: int = 100) -> Iterator[tuple[str, SwarmScenario]]:
+    """Flights with pop-ups: line-abreast transits (some with a moving
+    circle across the formation) and interleaved crossings."""
+    for k in range(count):
+        sc = popup_flight(3 + k % 6, 1 + k % 3, seed + k, moving=k % 4 == 3)
+        yield sc.name, sc
+    for k in range(4):
+        sc = crossing_popups(2 + k % 2, seed + 50 + k)
+        yield sc.name, sc
+
+
+def crossing_popups(n: int, seed: int) -> SwarmScenario:
+    """Two groups of ``n`` crossing at right angles (interleaved at the
+    centre), with two pop-ups on random lanes before the crossing."""
+    base = crossing(n)
+    rng = np.random.default_rng(seed)
+    pops = []
+    for _ in range(2):
+        k = int(rng.integers(2 * n))
+        s, g = base.starts[k], base.goals[k]
+        f = float(rng.uniform(0.25, 0.4))
+        pops.append(Circle((s.x + f * (g.x - s.x), s.y + f * (g.y - s.y)), float(rng.uniform(3, 5))))
+    return dataclasses.replace(base, popups=tuple(pops), sensor_range=40.0, name=f"crossing {n}+{n} with pop-ups (seed {seed})")

@@ -535,6 +535,7 @@ def test_no_cooperative_plan_is_reported_not_raised(make, words):
     assert isinstance(p.reason, str) and p.reason
     for w in words:
         assert w in p.reason, p.reason
+    assert len(p.vehicles) == sc.n  # every vehicle is listed, also without a path of its own
     p.summary()  # usable
     with pytest.raises(InvalidInputError, match="infeasible"):
         simulate(p)

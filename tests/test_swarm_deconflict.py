@@ -212,3 +212,47 @@ def test_without_the_lane_preference_the_order_changes():
     p = swarm_plan._plan_swarm(sc, lanes=False)
     assert p.feasible, p.reason
     assert lateral_order_changes(p) > 0
+
+
+def own_flown_positions(timeline, times: np.ndarray) -> np.ndarray:
+    """(n, M, 2) from the flown legs with our own arc-length inverse: on
+    each leg from its start time until the next leg's, parked at the end."""
+    out = np.empty((len(timeline.legs), len(times), 2))
+    for i, legs in enumerate(timeline.legs):
+        for k, leg in enumerate(legs):
+            t_next = legs[k + 1].t0 if k + 1 < len(legs) else math.inf
+            m = (times >= leg.t0) & (times < t_next) if k > 0 else (times < t_next)
+            if m.any():
+                out[i, m] = own_points_at_length(leg.path, np.clip((times[m] - leg.t0) * leg.speed, 0, None))
+    return out
+
+
+POPUP_FLIGHTS = dict(swarm_scenes.popup_scenes())
+
+
+def test_flights_with_popups_complete_feasibly_and_reverify():
+    """>= 95 % of the pop-up flights (transits, some with a moving circle,
+    interleaved crossings) are completed feasibly, and every feasible one is
+    re-checked by our own dense sampling of the flown legs."""
+    from phfast import simulate
+
+    done = 0
+    for name, sc in POPUP_FLIGHTS.items():
+        p = plan_swarm(sc)
+        assert p.feasible, (name, p.reason)
+        tl = simulate(p)
+        if not tl.feasible:
+            continue
+        done += 1
+        T = float(np.max(tl.arrival_times))
+        times = np.append(np.arange(0.0, T, DT), T)
+        pos = own_flown_positions(tl, times)
+        for i in range(sc.n):
+            for j in range(i + 1, sc.n):
+                d = np.hypot(*(pos[i] - pos[j]).T).min()
+                assert d >= sc.d_sep - 1e-9, (name, i, j, d)
+                assert tl.min_separation <= d + 1e-6
+            for o in tuple(sc.obstacles) + tuple(sc.popups):
+                assert signed_distance(o, pos[i]).min() >= sc.d_safe - 1e-9, (name, i)
+        assert tl.arrival_spread <= 1e-6 * T
+    assert done >= math.ceil(0.95 * len(POPUP_FLIGHTS)), f"{done}/{len(POPUP_FLIGHTS)}"

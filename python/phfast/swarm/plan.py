@@ -9,7 +9,7 @@ from typing import cast
 
 import numpy as np
 
-from .._core import PHPath
+from .._core import PHPath, PHQuintic
 from ..geometry import Obstacle, Rectangle, moving_clearance
 from ..planning import PlanResult, min_path_clearance, plan
 from ..planning.verify import clear_mask
@@ -169,8 +169,12 @@ def _plan_swarm(scenario: SwarmScenario, lanes: bool) -> SwarmPlan:
 
 
 def _infeasible(sc: SwarmScenario, results: list[PlanResult], repairs: list[str], reason: str) -> SwarmPlan:
+    """Every vehicle is listed: one without any path (an end inside an
+    obstacle) gets the direct quintic, its own plan result saying why."""
     vehicles = tuple(
-        VehiclePlan(i, r.path, sc.speed, r, r.min_clearance, r.max_curvature) for i, r in enumerate(results) if r.path is not None
+        VehiclePlan(i, r.path if r.path is not None else PHPath([PHQuintic.from_poses(sc.starts[i], sc.goals[i])]),
+                    sc.speed, r, r.min_clearance, r.max_curvature)
+        for i, r in enumerate(results)
     )
     n = len(vehicles)
     return SwarmPlan(sc, vehicles, math.nan, np.full((n, n), np.inf), tuple(repairs), False, reason)

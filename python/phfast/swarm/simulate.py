@@ -392,40 +392,101 @@ def _replan(
     reasons: list[str] = []  # why each attempt failed, reported together
     # The default planner first, then the other waypoint rules: each gives a
     # differently shaped path, which may keep the separation where another
-    # does not.
+    # does not. A round whose candidates come too close to another vehicle or
+    # to a moving obstacle adds stand-ins for them where they are at the
+    # closest approach (the space-time planner's treatment) for the next round.
     attempts: tuple[tuple[Method, dict[str, Any]], ...] = (
         ("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "extended"})
     )
-    for method, opts in attempts:
-        r = plan(here, goal, known, sc.kappa_max, sc.d_safe, method, **opts)
-        if not r.feasible or r.path is None:
-            why = _rename_obstacles(r.reason, names)
-            reasons.append(f"no feasible path from the current pose ({opts.get('rule', method)}): {why}")
-            continue
-        candidates: list[tuple[PHPath, float]] = []
-        if r.path.length <= target:
-            for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
-                q = lengthen_to(r.path, target, known, sc.kappa_max, sc.d_safe, ratio=ratio)
-                if q is not None:
-                    candidates.append((q, leg.speed))
-        v = r.path.length / remaining
-        if sc.v_min <= v <= sc.v_max:
-            candidates.append((r.path, v))
-        if not candidates:
-            reasons.append(f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds")
-            continue
-        for path, speed in candidates:
-            new = Leg(path, speed, t)
-            # the scales the final checks will use with this leg flown
-            own = _scale(swarm, legs[i] + [new], i)
-            if not _moving_ok(sc, new, own):
-                reasons.append("a re-planned path meets a moving obstacle")
+    standins: list[Obstacle] = []
+    for _round in range(_REPLAN_ROUNDS):
+        new_standins: list[Obstacle] = []
+        for method, opts in attempts:
+            obstacles = known + standins
+            r = plan(here, goal, obstacles, sc.kappa_max, sc.d_safe, method, **opts)
+            if not r.feasible or r.path is None:
+                why = _rename_obstacles(r.reason, names + [f"stand-in {k}" for k in range(len(standins))])
+                reasons.append(f"no feasible path from the current pose ({opts.get('rule', method)}): {why}")
                 continue
-            sep_scale = max(own, *(_scale(swarm, legs[j], j) for j in range(sc.n)))
-            if _separation_ok(sc, legs, i, new, t, sep_scale, swarm.arrival_time):
-                return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s)"
-            reasons.append("a re-planned path comes closer than d_sep to another vehicle")
+            candidates: list[tuple[PHPath, float]] = []
+            if r.path.length <= target:
+                for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
+                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio)
+                    if q is not None:
+                        candidates.append((q, leg.speed))
+            v = r.path.length / remaining
+            if sc.v_min <= v <= sc.v_max:
+                candidates.append((r.path, v))
+            if not candidates:
+                reasons.append(f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds")
+                continue
+            for path, speed in candidates:
+                new = Leg(path, speed, t)
+                # the scales the final checks will use with this leg flown
+                own = _scale(swarm, legs[i] + [new], i)
+                if not _moving_ok(sc, new, own):
+                    reasons.append("a re-planned path meets a moving obstacle")
+                    new_standins += _moving_standins(sc, new, here, goal)
+                    continue
+                sep_scale = max(own, *(_scale(swarm, legs[j], j) for j in range(sc.n)))
+                if _separation_ok(sc, legs, i, new, t, sep_scale, swarm.arrival_time):
+                    how = f", around {len(standins)} stand-in(s)" if standins else ""
+                    return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s){how}"
+                reasons.append("a re-planned path comes closer than d_sep to another vehicle")
+                new_standins += _neighbour_standins(sc, legs, i, new, t, here, goal)
+        if not new_standins:
+            break
+        standins = standins + new_standins[:_MAX_NEW_STANDINS]
     return None, "; ".join(dict.fromkeys(reasons)) or "no feasible path from the current pose"
+
+
+_REPLAN_ROUNDS, _MAX_NEW_STANDINS = 3, 4
+
+
+def _room(c: tuple[float, float], here: Pose, goal: Pose, d_safe: float) -> float:
+    """How large a stand-in at ``c`` may be without covering the vehicle's
+    current position or its goal."""
+    return 0.9 * (min(math.dist(c, here.position), math.dist(c, goal.position)) - d_safe)
+
+
+def _neighbour_standins(
+    sc: SwarmScenario, legs: list[list[Leg]], i: int, new: Leg, t: float, here: Pose, goal: Pose
+) -> list[Obstacle]:
+    """Disks where the other vehicles are when the new leg comes closest to
+    them (certified), grown by how far they move while it passes."""
+    out: list[Obstacle] = []
+    for j in range(sc.n):
+        if j == i:
+            continue
+        other = legs[j][-1]
+        s0 = float(other.s_at(t))
+        if s0 >= other.path.length:
+            continue
+        sep = _core.timed_separation(new.path, new.speed, other.path, other.speed, 0.0, s0)
+        if sep.distance >= sc.d_sep:
+            continue
+        r = min(sc.d_sep * (1.0 + other.speed / new.speed), _room(sep.point_b, here, goal, sc.d_safe))
+        if r > 0:
+            out.append(Circle(sep.point_b, r))
+    return out
+
+
+def _moving_standins(sc: SwarmScenario, new: Leg, here: Pose, goal: Pose) -> list[Obstacle]:
+    """Each moving obstacle the new leg meets, where it is at their closest
+    approach, grown by how far it moves while the vehicle passes."""
+    out: list[Obstacle] = []
+    for m in sc.moving:
+        seen = m.from_time(new.t0)
+        mc = moving_clearance(new.path, new.speed, seen)
+        if mc.distance >= sc.d_safe:
+            continue
+        (_, rd) = seen.shape.enclosing_circle()
+        grow = seen.max_speed(new.path.length / new.speed) * 2 * (rd + sc.d_safe) / new.speed
+        stand = seen.at(mc.time).inflated(grow)
+        (c, r) = stand.enclosing_circle()
+        if r < _room(c, here, goal, sc.d_safe) / 0.9:
+            out.append(stand)
+    return out
 
 
 def _moving_ok(sc: SwarmScenario, leg: Leg, scale: float | None = None) -> bool:
