@@ -96,17 +96,20 @@ def main() -> None:
         ex.sweep(sc, h, h)
         t_full = time.perf_counter() - t0
         rows.append((f"heading sweep {len(h)}x{len(h)}, baseline + paper rule + auto", t_full, 60.0 if step == 5.0 else math.nan))
-    times, feasible, first_ok = [], 0, None
-    for seed in range(1, 9):
-        sw_s = swarm_10_20(seed)
-        t_s = best_of(lambda: phfast.plan_swarm(sw_s), 3)
-        ok = phfast.plan_swarm(sw_s).feasible
-        times.append(t_s)
-        feasible += ok
-        if ok and first_ok is None:
-            first_ok = sw_s
-    rows.append((f"offline plan, 10 UAVs x 20 obstacles, median of 8 random fields ({feasible}/8 feasible)", float(np.median(times)), 0.1))
-    rows.append(("  same, slowest of the 8 fields", float(np.max(times)), 0.1))
+    first_ok = None
+    for keep in (True, False):
+        times, feasible = [], 0
+        for seed in range(1, 9):
+            sw_s = swarm_10_20(seed)
+            times.append(best_of(lambda: phfast.plan_swarm(sw_s, keep_lanes=keep), 3))
+            ok = phfast.plan_swarm(sw_s, keep_lanes=keep).feasible
+            feasible += ok
+            if ok and first_ok is None:
+                first_ok = sw_s
+        how = "lane preference on (default)" if keep else "keep_lanes=False, same run"
+        rows.append((f"offline plan, 10 UAVs x 20 obstacles, {how}, median of 8 fields ({feasible}/8 feasible)",
+                     float(np.median(times)), 0.05))
+        rows.append(("  same, slowest of the 8 fields", float(np.max(times)), 0.15))
     sw = first_ok or swarm_10_20(4)
     starts, goals = phfast.formation((0, 0), (0, 500), 100, 12.0)
     paths = [phfast.PHPath.through_poses([s, (g.x + 30 * math.sin(i), g.y, g.heading)]) for i, (s, g) in enumerate(zip(starts, goals))]

@@ -69,28 +69,38 @@ def _segments_cross(a0, a1, b0, b1) -> bool:
 
 
 def _plan_vehicle(sc: SwarmScenario, i: int, obstacles: list[Obstacle], lanes: bool = True) -> PlanResult:
-    """Vehicle ``i``'s own path: kept on its side of the other lanes
-    (:func:`_lane_guards`, if ``lanes``) when that costs at most 25 % more
-    length, else without that preference."""
+    """Vehicle ``i``'s own path. If it crosses one of its neighbours' lanes
+    (:func:`_lane_guards`, when ``lanes``), it is planned again on its side
+    of them, and that path is taken if it costs at most 25 % more length."""
     free = plan(sc.starts[i], sc.goals[i], obstacles, sc.kappa_max, sc.d_safe, "auto")
-    if lanes and sc.n > 1:
-        guarded = plan(sc.starts[i], sc.goals[i], obstacles + _lane_guards(sc, i), sc.kappa_max, sc.d_safe, "auto")
-        # The lane preference may cost a little length, not a detour.
-        if guarded.feasible and (not free.feasible or guarded.length <= _LANE_COST * free.length):
-            return guarded
+    if not lanes or sc.n < 2:
+        return free
+    guards = _lane_guards(sc, i)
+    if free.feasible and free.path is not None and (not guards or free.path.min_clearance(guards)[0] > 0.0):
+        return free  # it stays between its neighbours' lanes already
+    guarded = plan(sc.starts[i], sc.goals[i], obstacles + guards, sc.kappa_max, sc.d_safe, "auto")
+    # The lane preference may cost a little length, not a detour.
+    if guarded.feasible and (not free.feasible or guarded.length <= _LANE_COST * free.length):
+        return guarded
     return free
 
 
-def plan_swarm(scenario: SwarmScenario, progress: Callable[[str], None] | None = None) -> SwarmPlan:
-    """Offline cooperative plan (see the package docstring). Each vehicle's
-    own path is first planned on its side of its neighbours' lanes
-    (:func:`_lane_guards`, so a line abreast keeps its order); when that plan
+def plan_swarm(
+    scenario: SwarmScenario, progress: Callable[[str], None] | None = None, keep_lanes: bool = True
+) -> SwarmPlan:
+    """Offline cooperative plan (see the package docstring). With
+    ``keep_lanes`` (default), a vehicle whose own path crosses one of its
+    neighbours' lanes is planned again on its side of them
+    (:func:`_lane_guards`), so a line abreast keeps its order; when that plan
     cannot be made conflict-free, the whole plan is made again without the
-    lane preference."""
+    lane preference. ``keep_lanes=False`` skips the preference (about 2-4x
+    faster on obstacle fields, lanes may cross)."""
     if not isinstance(scenario, SwarmScenario):
         raise TypeError(f"scenario must be a SwarmScenario, got {type(scenario).__name__}")
-    first = _plan_swarm(scenario, lanes=True)
-    if first.feasible or scenario.n < 2:
+    if not isinstance(keep_lanes, bool):
+        raise TypeError(f"keep_lanes must be True or False, got {keep_lanes!r}")
+    first = _plan_swarm(scenario, lanes=keep_lanes)
+    if first.feasible or scenario.n < 2 or not keep_lanes:
         return first
     second = _plan_swarm(scenario, lanes=False)
     if second.feasible:
