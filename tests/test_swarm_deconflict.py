@@ -115,7 +115,7 @@ def test_head_on_swap_sidesteps(offset):
     assert m["seps"][0, 1] >= p.scenario.d_sep - 1e-9
     assert any("sidestepped" in r for r in p.repairs), p.repairs
     lengths = sorted(v.length for v in p.vehicles)
-    assert lengths[1] > 400.0 + 1.0  # the sidestep is longer than the straight line
+    assert lengths[1] > 400.0 + 1e-3  # the sidestep is longer than the straight line
 
 
 def test_crossing_is_deconflicted_in_time():

@@ -123,10 +123,11 @@ _SMALL_SIDESTEP = 1.25  # a sidestep adding at most this factor to the path is t
 
 
 def _SIDESTEPS(pi: int, pj: int):
-    """The sidestep attempts in order: the later vehicle, then the earlier;
-    stand-ins grown x1, x1.6, x2.5, x4; the default planner, then the search."""
+    """The sidestep attempts in order: the search (shortest), then the default
+    planner; the later vehicle, then the earlier; stand-ins grown x1, x1.6,
+    x2.5, x4."""
     for grow in (1.0, 1.6, 2.5, 4.0):
-        for rule in (None, "search"):
+        for rule in ("search", None):
             for v in (max(pi, pj), min(pi, pj)):
                 yield v, grow, rule
 
@@ -180,8 +181,9 @@ def deconflict(
             if not stand:
                 continue
             obs = known[v] + stand
+            # The shortest way round: a sidestep should cost little length.
             r = plan(sc.starts[v], sc.goals[v], obs, sc.kappa_max, sc.d_safe, "waypoint" if rule else "auto",
-                     **({"rule": rule} if rule else {}))
+                     objective="length", **({"rule": rule} if rule else {}))
             if not r.feasible or r.path is None:
                 continue
             eq = assign(paths[:v] + [r.path] + paths[v + 1 :])
