@@ -722,19 +722,18 @@ def test_popup_off_every_path_changes_nothing():
 )
 def test_popup_detected_whatever_the_time_step(dt):
     """A pop-up on vehicle 1's line at y = 252 (sensor range 30 m): the planned
-    path passes within sensor range, so it must be detected and avoided, or
-    the flight reported infeasible."""
+    path passes within sensor range, so it must be detected and avoided."""
     sc = straight_three(popups=(Circle((0, 252), 5),), sensor_range=30.0)
     p = plan_swarm(sc)
     dense = p.vehicles[1].path.point_at_length(np.linspace(0, p.vehicles[1].length, 20001))
     assert signed_distance(sc.popups[0], dense).min() < 0  # on the way
     tl = simulate(p, dt=dt)
-    if tl.feasible:
-        assert tl.min_clearance >= sc.d_safe - 1e-9, tl.min_clearance
-        assert any(e.kind == "detected" and e.vehicle == 1 for e in tl.events), tl.events
-        verify_flight(p, tl)
-    else:
-        assert tl.reason
+    # firm: the sensing is event-driven, so the pop-up is detected and
+    # avoided whatever the time step
+    assert tl.feasible, tl.reason
+    assert tl.min_clearance >= sc.d_safe - 1e-9, tl.min_clearance
+    assert any(e.kind == "detected" and e.vehicle == 1 for e in tl.events), tl.events
+    verify_flight(p, tl)
 
 
 @pytest.mark.parametrize(
@@ -775,10 +774,9 @@ def test_replan_keeps_clear_of_known_moving_obstacles():
     assert p2.feasible, p2.reason
     verify_plan(p2)
     tl2 = simulate(p2)
-    if tl2.feasible:
-        verify_flight(p2, tl2)
-    else:
-        assert "moving" in tl2.reason, tl2.reason
+    # firm: the re-plan avoids the moving obstacle (around a stand-in if needed)
+    assert tl2.feasible, tl2.reason
+    verify_flight(p2, tl2)
 
 
 # ---------------------------------------------------------------------------
@@ -844,7 +842,7 @@ def test_moving_obstacle_met_by_a_slowed_vehicle():
     """A detour of the middle vehicle slows the straight outer ones to
     ~9.93 m/s; an obstacle crossing vehicle 2's line (x = -40) at y = 300 is
     timed for the slowed vehicle (at cruise speed it would pass 20 m ahead).
-    The plan must either avoid it (dense check) or say it cannot."""
+    The plan must avoid it (dense check)."""
     detour = plan_swarm(straight_three(obstacles=(Circle((0, 200), 6),)))
     t_hit = 300.0 / detour.vehicles[2].speed
     m = MovingObstacle(
@@ -853,10 +851,9 @@ def test_moving_obstacle_met_by_a_slowed_vehicle():
     )
     sc = straight_three(obstacles=(Circle((0, 200), 6),), moving=(m,))
     p = plan_swarm(sc)
-    if p.feasible:
-        verify_plan(p)
-    else:
-        assert "moving obstacle" in p.reason, p.reason
+    # firm: the plan avoids it, re-checked densely
+    assert p.feasible, p.reason
+    verify_plan(p)
 
 
 # ---------------------------------------------------------------------------
