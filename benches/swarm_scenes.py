@@ -79,21 +79,6 @@ def scenes(seed: int = 0) -> Iterator[tuple[str, SwarmScenario]]:
         yield sc.name, sc
 
 
-if __name__ == "__main__":
-    import time
-
-    ok = 0
-    total = 0
-    for name, sc in scenes():
-        t0 = time.perf_counter()
-        p = phfast.plan_swarm(sc)
-        dt = time.perf_counter() - t0
-        total += 1
-        ok += p.feasible
-        print(f"{name:40s} {'ok ' if p.feasible else 'NO '} {dt * 1e3:8.1f} ms  {p.reason or ''}"[:160])
-    print(f"{ok}/{total} feasible")
-
-
 def popup_flight(n: int, n_popups: int, seed: int, moving: bool = False) -> SwarmScenario:
     """``n`` UAVs in line abreast over 400 m; ``n_popups`` pop-up circles
     (radius 3-5 m) on random vehicles' lanes between 120 and 320 m, at least
@@ -136,3 +121,32 @@ def crossing_popups(n: int, seed: int) -> SwarmScenario:
         f = float(rng.uniform(0.25, 0.4))
         pops.append(Circle((s.x + f * (g.x - s.x), s.y + f * (g.y - s.y)), float(rng.uniform(3, 5))))
     return dataclasses.replace(base, popups=tuple(pops), sensor_range=40.0, name=f"crossing {n}+{n} with pop-ups (seed {seed})")
+
+
+def main() -> None:
+    """Prints each fair scene's outcome, the feasible rates of plans and of
+    flights with pop-ups, and the mean length over the vehicles' own paths."""
+    import time
+
+    ok, ratios = 0, []
+    scenes_ = list(scenes())
+    for name, sc in scenes_:
+        t0 = time.perf_counter()
+        p = phfast.plan_swarm(sc)
+        dt = time.perf_counter() - t0
+        ok += p.feasible
+        own = [phfast.plan(sc.starts[i], sc.goals[i], sc.obstacles, sc.kappa_max, sc.d_safe).length for i in range(sc.n)]
+        ratios.append(float(np.mean([v.length for v in p.vehicles]) / np.mean(own)))
+        print(f"{name:44s} {'ok' if p.feasible else 'NO'} {dt * 1e3:8.1f} ms  L/L_own {ratios[-1]:.4f}  {p.reason or ''}"[:170])
+    flights, done = list(popup_scenes()), 0
+    for name, sc in flights:
+        p = phfast.plan_swarm(sc)
+        tl = phfast.simulate(p) if p.feasible else None
+        done += bool(tl is not None and tl.feasible)
+        print(f"{name:44s} flight {'ok' if tl is not None and tl.feasible else 'NO'}  {(tl.reason if tl else p.reason) or ''}"[:170])
+    print(f"plans feasible: {ok}/{len(scenes_)}; flights with pop-ups completed feasibly: {done}/{len(flights)}; "
+          f"mean length / vehicles' own paths: median {np.median(ratios):.4f}, worst {max(ratios):.4f}")
+
+
+if __name__ == "__main__":
+    main()
