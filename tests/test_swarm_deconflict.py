@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ref_bezier, ref_cps_of, ref_w
+from conftest import OwnPath, own_flown_positions
 from test_swarm import assert_g1_path, signed_distance
 
 from phfast import Circle, Pose, SwarmScenario, plan_swarm
@@ -23,40 +23,13 @@ from phfast import Circle, Pose, SwarmScenario, plan_swarm
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
 import swarm_scenes  # noqa: E402  (the benchmark's scene generator, shared)
 
-GL_X, GL_W = np.polynomial.legendre.leggauss(5)  # exact for |w|^2 (degree 4)
 DT = 0.02  # s, dense sampling of our own checks
 ARRIVAL_REL = 1e-9
 
 
-def own_arc(w, t: np.ndarray) -> np.ndarray:
-    """s(t) of one segment: 5-point Gauss-Legendre on [0, t] (exact)."""
-    t = np.asarray(t, float)
-    x = (GL_X[None, :] + 1) / 2 * t[:, None]
-    return (np.abs(ref_w(w, x)) ** 2 * GL_W[None, :]).sum(axis=1) * t / 2
-
-
 def own_points_at_length(path, s: np.ndarray) -> np.ndarray:
-    """(M, 2) points at arc lengths ``s`` (clipped to the path), by bisection
-    on our own s(t), segment by segment."""
-    segs = path.segments
-    lens = np.array([own_arc(q.w, np.array([1.0]))[0] for q in segs])
-    cum = np.concatenate([[0.0], np.cumsum(lens)])
-    s = np.clip(np.asarray(s, float), 0.0, cum[-1])
-    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(segs) - 1)
-    out = np.empty((len(s), 2))
-    for j, q in enumerate(segs):
-        m = k == j
-        if not m.any():
-            continue
-        target = s[m] - cum[j]
-        lo, hi = np.zeros(m.sum()), np.ones(m.sum())
-        for _ in range(60):
-            mid = (lo + hi) / 2
-            below = own_arc(q.w, mid) < target
-            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-        z = ref_bezier(ref_cps_of(q), (lo + hi) / 2)
-        out[m] = np.column_stack([z.real, z.imag])
-    return out
+    """(M, 2) points at arc lengths ``s``: conftest's own inverse."""
+    return OwnPath(path).points(s)
 
 
 def verify(plan) -> dict:
@@ -69,7 +42,7 @@ def verify(plan) -> dict:
     pos = []
     for i, v in enumerate(plan.vehicles):
         assert_g1_path(v.path, sc.starts[i], sc.goals[i], scale)
-        L = float(sum(own_arc(q.w, np.array([1.0]))[0] for q in v.path.segments))
+        L = OwnPath(v.path).length
         assert abs(L / v.speed - T) <= ARRIVAL_REL * T
         assert sc.v_min * (1 - 1e-12) <= v.speed <= sc.v_max * (1 + 1e-12)
         pos.append(own_points_at_length(v.path, v.speed * times))
@@ -214,19 +187,6 @@ def test_without_the_lane_preference_the_order_changes():
     assert lateral_order_changes(p) > 0
 
 
-def own_flown_positions(timeline, times: np.ndarray) -> np.ndarray:
-    """(n, M, 2) from the flown legs with our own arc-length inverse: on
-    each leg from its start time until the next leg's, parked at the end."""
-    out = np.empty((len(timeline.legs), len(times), 2))
-    for i, legs in enumerate(timeline.legs):
-        for k, leg in enumerate(legs):
-            t_next = legs[k + 1].t0 if k + 1 < len(legs) else math.inf
-            m = (times >= leg.t0) & (times < t_next) if k > 0 else (times < t_next)
-            if m.any():
-                out[i, m] = own_points_at_length(leg.path, np.clip((times[m] - leg.t0) * leg.speed, 0, None))
-    return out
-
-
 POPUP_FLIGHTS = dict(swarm_scenes.popup_scenes())
 
 
@@ -246,7 +206,7 @@ def test_flights_with_popups_complete_feasibly_and_reverify():
         done += 1
         T = float(np.max(tl.arrival_times))
         times = np.append(np.arange(0.0, T, DT), T)
-        pos = own_flown_positions(tl, times)
+        pos = own_flown_positions(tl.legs, times)
         for i in range(sc.n):
             for j in range(i + 1, sc.n):
                 d = np.hypot(*(pos[i] - pos[j]).T).min()

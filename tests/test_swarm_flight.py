@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
-from conftest import ref_bezier, ref_cps_of, ref_w
+from conftest import OwnPath, own_flown_positions, ref_cps_of
 
 from phfast import Circle, InvalidInputError, PHPath, Pose, SwarmPlan, SwarmScenario, Timeline, formation, plan_swarm, simulate
 from phfast.planning import check_path, plan
@@ -48,63 +48,8 @@ KW3 = dict(speed=12.0, v_min=6.0, v_max=20.0, kappa_max=0.05, d_safe=2.0, d_sep=
 # ---------------------------------------------------------------------------
 # Independent kinematics and geometry
 # ---------------------------------------------------------------------------
-_GX, _GW = np.polynomial.legendre.leggauss(5)
-
-
-def own_arc(w, t) -> np.ndarray:
-    """Arc length of a segment from 0 to t (array): 5-point Gauss-Legendre
-    of |w|^2 on [0, t], exact for the quartic."""
-    t = np.asarray(t, dtype=float)
-    u = t[..., None] * (_GX + 1) / 2
-    return (np.abs(ref_w(w, u)) ** 2 @ _GW) * t / 2
-
-
-class OwnPath:
-    """A path's segments from our own control points, with our own
-    arc-length inverse."""
-
-    def __init__(self, path: PHPath):
-        self.cps = [ref_cps_of(q) for q in path.segments]
-        self.ws = [q.w for q in path.segments]
-        lens = np.array([float(own_arc(w, 1.0)) for w in self.ws])
-        self.cum = np.concatenate([[0.0], np.cumsum(lens)])
-        self.length = float(self.cum[-1])
-
-    def points(self, s) -> np.ndarray:
-        """(M, 2) points at arc lengths s (clipped to [0, length])."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
-        k = np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.ws) - 1)
-        out = np.empty(s.shape, complex)
-        for j, (w, cps) in enumerate(zip(self.ws, self.cps)):
-            m = k == j
-            if not m.any():
-                continue
-            target = s[m] - self.cum[j]
-            lo, hi = np.zeros(m.sum()), np.ones(m.sum())
-            for _ in range(60):  # bisection of own_arc(t) = target
-                mid = (lo + hi) / 2
-                below = own_arc(w, mid) < target
-                lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-            out[m] = ref_bezier(cps, (lo + hi) / 2)
-        return np.column_stack([out.real, out.imag])
-
-
-def own_vehicle_positions(legs, times: np.ndarray) -> np.ndarray:
-    """(M, 2): on the last leg with t0 <= t (the first before take-off)."""
-    t0s = np.array([leg.t0 for leg in legs])
-    k = np.clip(np.searchsorted(t0s, times, side="right") - 1, 0, len(legs) - 1)
-    out = np.full((len(times), 2), np.nan)
-    for j, leg in enumerate(legs):
-        m = k == j
-        if m.any():
-            own = OwnPath(leg.path)
-            out[m] = own.points(np.clip((times[m] - leg.t0) * leg.speed, 0.0, own.length))
-    assert not np.isnan(out).any()
-    return out
-
-
 def own_positions(tl: Timeline, times: np.ndarray) -> np.ndarray:
-    return np.stack([own_vehicle_positions(legs, times) for legs in tl.legs])
+    return own_flown_positions(tl.legs, times)
 
 
 def own_pairwise_min(pos: np.ndarray) -> np.ndarray:

@@ -10,6 +10,7 @@ from typing import Any, Union
 
 import numpy as np
 
+from .. import args
 from .._core import Pose
 from ..errors import InvalidInputError
 from ..geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle
@@ -46,18 +47,8 @@ def _number(v: Any, name: str, what: str) -> float:
 
 
 def _pose(p: Any, name: str) -> Pose:
-    if isinstance(p, Pose):
-        return p
-    if isinstance(p, (str, bytes)) or not hasattr(p, "__len__") or not hasattr(p, "__getitem__") or len(p) != 3:
-        raise TypeError(f"{name} must be a Pose or an (x, y, heading) triple (m, m, rad), got {_describe(p)}")
-    vals = [p[k] for k in range(3)]
-    for v in vals:
-        if not _is_real(v):
-            raise TypeError(f"{name} must hold three real numbers (x m, y m, heading rad), got {p!r}")
-    x, y, h = (float(v) for v in vals)
-    if not all(math.isfinite(v) for v in (x, y, h)):
-        raise InvalidInputError(f"{name} must be finite, got {p!r}")
-    return Pose(x, y, h)
+    """A pose from a ``Pose`` or an ``(x, y, heading)`` triple (m, m, rad)."""
+    return args.as_pose(p, name)
 
 
 def _poses(value: Any, name: str) -> tuple[Pose, ...]:

@@ -1,0 +1,200 @@
+"""In-flight re-planning of one vehicle: from its pose at the switch (G1),
+keeping the common arrival time, around stand-ins for the vehicles and
+moving obstacles it would come too close to (see :mod:`.simulate`)."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from typing import Any
+
+from .. import _core
+from .._core import PHPath, Pose
+from ..geometry import Circle, Obstacle, moving_clearance
+from ..planning import Method, plan
+from ..planning.verify import is_clear, is_separated
+from .flight_checks import _leg_moving_clearance, _pair_separation, _scale
+from .reshape import lengthen_to
+from .results import SwarmPlan
+from .scenario import SwarmScenario
+from .timeline import Leg
+
+
+_OBSTACLE_INDEX = re.compile(r"(?<!pop-up )(?<!moving )\bobstacle (\d+)")
+
+
+def _rename_obstacles(text: str | None, names: Sequence[str]) -> str:
+    """A planner's reason with ``obstacle k`` (an index into the vehicle's
+    known obstacles) named as the scene does: ``obstacle k`` for a static
+    one, ``pop-up obstacle j`` for a pop-up."""
+
+    def sub(m: re.Match[str]) -> str:
+        k = int(m.group(1))
+        return names[k] if k < len(names) else m.group(0)
+
+    return _OBSTACLE_INDEX.sub(sub, text or "")
+
+
+def _replan(
+    sc: SwarmScenario,
+    swarm: SwarmPlan,
+    legs: list[list[Leg]],
+    i: int,
+    t: float,
+    s: float,
+    known: list[Obstacle],
+    names: Sequence[str] | None = None,
+) -> tuple[Leg | None, str]:
+    """A new leg for vehicle ``i`` from its pose at time ``t`` (s; arc length
+    ``s`` (m) on its current leg) that keeps the common arrival time, the
+    moving obstacles at ``d_safe`` and the separation to every other vehicle
+    (the tolerance rule of :mod:`phfast.planning.verify`). ``names`` names
+    the ``known`` obstacles in the reasons (default ``obstacle k``)."""
+    names = list(names) if names is not None else [f"obstacle {k}" for k in range(len(known))]
+    leg = legs[i][-1]
+    p = leg.path.point_at_length(s)
+    u = leg.path.tangent_at_length(s)
+    here = Pose(float(p[0]), float(p[1]), math.atan2(float(u[1]), float(u[0])))
+    goal = sc.goals[i]
+    remaining = swarm.arrival_time - t
+    if remaining <= 0:
+        return None, "no time left to re-plan"
+    target = leg.speed * remaining
+    reasons: list[str] = []  # why each attempt failed, reported together
+    # The default planner first, then the other waypoint rules: each gives a
+    # differently shaped path, which may keep the separation where another
+    # does not. A round whose candidates come too close to another vehicle or
+    # to a moving obstacle adds stand-ins for them where they are at the
+    # closest approach (the space-time planner's treatment) for the next round.
+    attempts: tuple[tuple[Method, dict[str, Any]], ...] = (
+        ("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "extended"})
+    )
+    standins: list[Obstacle] = []
+    for _round in range(_REPLAN_ROUNDS):
+        new_standins: list[Obstacle] = []
+        for method, opts in attempts:
+            obstacles = known + standins
+            r = plan(here, goal, obstacles, sc.kappa_max, sc.d_safe, method, **opts)
+            if not r.feasible or r.path is None:
+                why = _rename_obstacles(r.reason, names + [f"stand-in {k}" for k in range(len(standins))])
+                reasons.append(f"no feasible path from the current pose ({opts.get('rule', method)}): {why}")
+                continue
+            candidates: list[tuple[PHPath, float]] = []
+            if r.path.length <= target:
+                for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
+                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio)
+                    if q is not None:
+                        candidates.append((q, leg.speed))
+            v = r.path.length / remaining
+            if sc.v_min <= v <= sc.v_max:
+                candidates.append((r.path, v))
+            if not candidates:
+                reasons.append(f"new path of {r.path.length:.4g} m cannot arrive at {swarm.arrival_time:.4g} s within speed bounds")
+                continue
+            for path, speed in candidates:
+                new = Leg(path, speed, t)
+                # the scales the final checks will use with this leg flown
+                own = _scale(swarm, legs[i] + [new], i)
+                if not _moving_ok(sc, new, own):
+                    reasons.append("a re-planned path meets a moving obstacle")
+                    new_standins += _moving_standins(sc, new, here, goal)
+                    continue
+                sep_scale = max(own, *(_scale(swarm, legs[j], j) for j in range(sc.n)))
+                if _separation_ok(sc, legs, i, new, t, sep_scale, swarm.arrival_time):
+                    how = f", around {len(standins)} stand-in(s)" if standins else ""
+                    return new, f"new path {path.length:.4g} m at {speed:.4g} m/s, {len(r.waypoints)} waypoint(s){how}"
+                reasons.append("a re-planned path comes closer than d_sep to another vehicle")
+                new_standins += _neighbour_standins(sc, legs, i, new, t, here, goal)
+        if not new_standins:
+            break
+        standins = standins + new_standins[:_MAX_NEW_STANDINS]
+    return None, "; ".join(dict.fromkeys(reasons)) or "no feasible path from the current pose"
+
+
+_REPLAN_ROUNDS, _MAX_NEW_STANDINS = 3, 4
+
+
+def _room(c: tuple[float, float], here: Pose, goal: Pose, d_safe: float) -> float:
+    """How large a stand-in at ``c`` may be without covering the vehicle's
+    current position or its goal."""
+    return 0.9 * (min(math.dist(c, here.position), math.dist(c, goal.position)) - d_safe)
+
+
+def _neighbour_standins(
+    sc: SwarmScenario, legs: list[list[Leg]], i: int, new: Leg, t: float, here: Pose, goal: Pose
+) -> list[Obstacle]:
+    """Disks where the other vehicles are when the new leg comes closest to
+    them (certified), grown by how far they move while it passes."""
+    out: list[Obstacle] = []
+    for j in range(sc.n):
+        if j == i:
+            continue
+        other = legs[j][-1]
+        s0 = float(other.s_at(t))
+        if s0 >= other.path.length:
+            continue
+        sep = _core.timed_separation(new.path, new.speed, other.path, other.speed, 0.0, s0)
+        if sep.distance >= sc.d_sep:
+            continue
+        r = min(sc.d_sep * (1.0 + other.speed / new.speed), _room(sep.point_b, here, goal, sc.d_safe))
+        if r > 0:
+            out.append(Circle(sep.point_b, r))
+    return out
+
+
+def _moving_standins(sc: SwarmScenario, new: Leg, here: Pose, goal: Pose) -> list[Obstacle]:
+    """Each moving obstacle the new leg meets, where it is at their closest
+    approach, grown by how far it moves while the vehicle passes."""
+    out: list[Obstacle] = []
+    for m in sc.moving:
+        seen = m.from_time(new.t0)
+        mc = moving_clearance(new.path, new.speed, seen)
+        if mc.distance >= sc.d_safe:
+            continue
+        (_, rd) = seen.shape.enclosing_circle()
+        grow = seen.max_speed(new.path.length / new.speed) * 2 * (rd + sc.d_safe) / new.speed
+        stand = seen.at(mc.time).inflated(grow)
+        (c, r) = stand.enclosing_circle()
+        if r < _room(c, here, goal, sc.d_safe) / 0.9:
+            out.append(stand)
+    return out
+
+
+def _moving_ok(sc: SwarmScenario, leg: Leg, scale: float | None = None) -> bool:
+    """The leg keeps d_safe from every moving obstacle, in time (the leg
+    starts at ``leg.t0``, so the obstacles are taken from that time on),
+    by :func:`~phfast.planning.verify.is_clear` at ``scale`` (m; default the
+    leg's length)."""
+    scale = leg.path.length if scale is None else scale
+    for m in sc.moving:
+        d, ok = _leg_moving_clearance(leg, m)
+        if not ok or not is_clear(d, sc.d_safe, scale):
+            return False
+    return True
+
+
+def _separation_ok(
+    sc: SwarmScenario,
+    legs: list[list[Leg]],
+    i: int,
+    new: Leg,
+    t: float,
+    scale: float | None = None,
+    arrival: float | None = None,
+) -> bool:
+    """Certified separation, by :func:`~phfast.planning.verify.is_separated`
+    at ``scale`` (m; default the longest current leg), of vehicle ``i``
+    flying the new leg from time ``t`` (s) on from every other vehicle on
+    its current legs, over the rest of the flight (parked vehicles
+    included, up to the latest arrival and ``arrival``)."""
+    if scale is None:
+        scale = max(new.path.length, *(ls[-1].path.length for ls in legs))
+    horizon = max(new.t_end, arrival if arrival is not None else 0.0, *(ls[-1].t_end for ls in legs))
+    for j in range(sc.n):
+        if j == i:
+            continue
+        d, _, ok = _pair_separation([new], legs[j], t, horizon)
+        if not ok or not is_separated(d, sc.d_sep, scale):
+            return False
+    return True
