@@ -165,7 +165,7 @@ def lateral_order_changes(plan, samples: int = 2001) -> int:
     return int(sum(np.any(np.argsort(x[:, k]) != first) for k in range(samples)))
 
 
-@pytest.mark.parametrize("n, k, seed", [(3, 9, 1), (4, 12, 2), (5, 15, 3)])
+@pytest.mark.parametrize("n, k, seed", [(2, 6, 0), (3, 9, 1), (4, 12, 2), (5, 15, 3)])
 def test_line_abreast_transits_keep_their_order(n, k, seed):
     """The lane preference: each vehicle is planned on its side of its
     neighbours' lanes when that costs at most 25 % more length, so these

@@ -29,6 +29,9 @@ _CURVATURE_OPTIONS = (
 #: returned) a light refinement (window search only, to 1 %) polishes it.
 AUTO_BASELINE = {"grid": 16, "objective": "length", "explain": False, "refine": False}
 AUTO_POLISH = {"refine": True, "effort": "light", "tol": 5e-2}
+#: A single quintic longer than this multiple of the direct quintic is a
+#: loop: when the tangent rule fails, auto then runs the search too.
+AUTO_LOOP = 1.25
 
 
 def _check_options(options: dict[str, Any]) -> None:
@@ -82,7 +85,9 @@ def plan(
     a single quintic shorter than its path is feasible (a coarse baseline
     pass capped at that length, :data:`AUTO_BASELINE`, polished by
     :data:`AUTO_POLISH` when it is returned); the search rule only when
-    neither is feasible, since it costs ten to a hundred times more. Shortest, not least energy: the baseline's
+    neither is feasible, or when the tangent rule fails and the single quintic
+    is a loop (longer than :data:`AUTO_LOOP` x the direct quintic), since the
+    search costs ten to a hundred times more. Shortest, not least energy: the baseline's
     least-energy curve is often a loop many chords long."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     if s.distance_to(g) == 0.0:
@@ -120,4 +125,9 @@ def plan(
     if "refine" not in cv_opts:  # it is returned: polish it (within the same cap)
         polished = plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **{**base_opts, **AUTO_POLISH})
         base = polished if polished.feasible and polished.length <= base.length else base
+    if not wp.feasible and not explicit_rule and base.length > AUTO_LOOP * direct.length:
+        # The only cheap path is a loop: the search is worth its cost here.
+        searched = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{**wp_opts, "rule": "search"})
+        if searched.feasible and searched.length < base.length:
+            return searched
     return base
