@@ -32,6 +32,7 @@ import pytest
 from numpy.polynomial import polynomial as P
 
 from conftest import OwnPath, own_flown_positions, ref_cps_of
+from test_swarm import pairwise_min
 
 from phfast import Circle, InvalidInputError, PHPath, Pose, SwarmPlan, SwarmScenario, Timeline, formation, plan_swarm, simulate
 from phfast.planning import check_path, plan
@@ -52,13 +53,7 @@ def own_positions(tl: Timeline, times: np.ndarray) -> np.ndarray:
     return own_flown_positions(tl.legs, times)
 
 
-def own_pairwise_min(pos: np.ndarray) -> np.ndarray:
-    n = len(pos)
-    out = np.full((n, n), np.inf)
-    for i in range(n):
-        for j in range(i + 1, n):
-            out[i, j] = out[j, i] = np.hypot(*(pos[i] - pos[j]).T).min()
-    return out
+own_pairwise_min = pairwise_min  # test_swarm's: the minimum over samples of each pair's distance
 
 
 def _power_basis(cps: np.ndarray) -> np.ndarray:
