@@ -127,14 +127,17 @@ def check_k_range(value: Any) -> tuple[float, float]:
     return lo, hi
 
 
-def as_obstacles(obstacles: Any) -> list[Obstacle]:
-    """The obstacles as phfast obstacles (shapely polygons accepted)."""
+def as_obstacles(obstacles: Any, name: str = "obstacles") -> list[Obstacle]:
+    """The obstacles as phfast obstacles (shapely polygons accepted); a bad
+    one is reported by its index in ``name``."""
     if obstacles is None or isinstance(obstacles, (str, bytes)) or not hasattr(obstacles, "__iter__"):
-        raise TypeError(f"obstacles must be a sequence of obstacles, got {obstacles!r}")
+        raise TypeError(f"{name} must be a sequence of obstacles, got {obstacles!r}")
     out = []
     for i, o in enumerate(obstacles):
         try:
             out.append(as_obstacle(o))
         except TypeError as e:
-            raise TypeError(f"obstacles[{i}]: {e}") from None
+            raise TypeError(f"{name}[{i}]: {e}") from None
+        except InvalidInputError as e:
+            raise InvalidInputError(f"{name}[{i}]: {e}") from None
     return out

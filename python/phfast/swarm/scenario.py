@@ -13,7 +13,7 @@ import numpy as np
 from .. import args
 from .._core import Pose
 from ..errors import InvalidInputError
-from ..geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle, as_obstacle
+from ..geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle
 
 __all__ = ["ARRIVAL_MODES", "PosesLike", "SwarmScenario", "formation"]
 
@@ -74,15 +74,7 @@ def _poses(value: Any, name: str) -> tuple[Pose, ...]:
 def _obstacles(value: Any, name: str) -> tuple[Obstacle, ...]:
     if value is None or isinstance(value, (str, bytes, Circle, Rectangle, Polygon)) or not isinstance(value, Iterable):
         raise TypeError(f"{name} must be a sequence of obstacles, got {_describe(value)}")
-    out = []
-    for i, o in enumerate(value):
-        try:
-            out.append(as_obstacle(o))
-        except TypeError as e:
-            raise TypeError(f"{name}[{i}]: {e}") from None
-        except InvalidInputError as e:
-            raise InvalidInputError(f"{name}[{i}]: {e}") from None
-    return tuple(out)
+    return tuple(args.as_obstacles(value, name))
 
 
 def _moving(value: Any) -> tuple[MovingObstacle, ...]:
