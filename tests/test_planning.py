@@ -432,8 +432,9 @@ def test_auto_returns_the_shorter_of_waypoint_and_baseline(name):
 
 
 def test_auto_prefers_a_shorter_single_quintic():
-    """A scene where one quintic clears with a modest bend: auto returns it."""
-    obs = [Circle((14.0, 20.0), 1.0)]
+    """A scene where one quintic clears with a modest bend, shorter than the
+    tangent rule's chain: auto returns it."""
+    obs = [Circle((14.0, 20.0), 2.0)]
     r = plan(START, GOAL, obs, KAPPA, DSAFE)
     wp = plan(START, GOAL, obs, KAPPA, DSAFE, method="waypoint")
     assert r.feasible and r.method == "curvature"

@@ -105,3 +105,25 @@ def test_rules_are_named_in_the_result():
     for rule in ("paper", "extended", "tangent", "search"):
         assert plan_waypoint(START, GOAL, [OBST], 0.2, 1.0, rule=rule).rule == rule
     assert plan_waypoint(START, GOAL, [OBST], 0.2, 1.0, rule="auto").rule in ("tangent", "search")
+
+
+@pytest.mark.parametrize("offset", [-4.0, 0.0, 1.0, 4.5])
+def test_tangent_rule_barely_deflects_a_long_leg_past_a_small_obstacle(offset):
+    """A 400 m leg past a 5 m circle on (or near) it, kappa_max 0.05,
+    d_safe 2: the chord's heading at the tangent waypoint gives a path at
+    most 0.5 % longer than the chord (the table's heading alone gave 20 %).
+    Length from our own quadrature of dense samples, clearance from our own
+    distances, curvature by finite differences."""
+    from conftest import fd_curvature
+
+    a, b = Pose(0, 0, math.pi / 2), Pose(0, 400, math.pi / 2)
+    obst = Circle((offset, 200.0), 5.0)
+    r = plan_waypoint(a, b, [obst], 0.05, 2.0, rule="tangent")
+    assert r.feasible, r.reason
+    pts = np.concatenate([s.point(np.linspace(0, 1, 20001)) for s in r.path.segments])
+    own_length = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
+    assert 400.0 < own_length <= 1.005 * 400.0
+    assert np.hypot(pts[:, 0] - offset, pts[:, 1] - 200.0).min() - 5.0 >= 2.0 - 1e-6
+    for seg in r.path.segments:
+        kappa = fd_curvature(seg, np.linspace(0.02, 0.98, 97))[0]
+        assert np.abs(kappa).max() <= 0.05 * (1 + 1e-6)

@@ -178,13 +178,18 @@ def test_line_abreast_transits_keep_their_order(n, k, seed):
 
 def test_without_the_lane_preference_the_order_changes():
     """The same kind of scene planned as single vehicles (no lane walls)
-    crosses lanes: the preference is what keeps the order."""
+    crosses lanes (found by scanning seeds: most transits now keep their
+    order on their own): the preference is what keeps the order."""
     from phfast.swarm import plan as swarm_plan
 
-    sc = swarm_scenes.transit(4, 12, 2)
+    sc = swarm_scenes.transit(5, 25, 9)
     p = swarm_plan._plan_swarm(sc, lanes=False)
     assert p.feasible, p.reason
     assert lateral_order_changes(p) > 0
+    kept = plan_swarm(sc)
+    assert kept.feasible, kept.reason
+    verify(kept)
+    assert lateral_order_changes(kept) == 0
 
 
 POPUP_FLIGHTS = dict(swarm_scenes.popup_scenes())

@@ -18,9 +18,10 @@ feasible chain wins (:mod:`phfast.planning.waypoint`).
 * ``"extended"`` — phfast's extension of that process: the same W, then the
   safety margin scaled (x1 to x4) and the waypoint turned around the circle
   (up to +-90 degrees), with seven magnitude patterns in every round.
-* ``"tangent"`` — W where the table's heading (the chord's heading in a safe
-  case) is tangent to the safety circle, both sides, with the extended
-  process's rounds.
+* ``"tangent"`` — W where a heading is tangent to the safety circle, both
+  sides, for two headings: the table's (none in a safe case) and the
+  chord's, with the extended process's rounds. The chord's heading barely
+  deflects a long leg past a small obstacle, where the table's swings it wide.
 """
 
 from __future__ import annotations
@@ -109,14 +110,23 @@ def _tangent_waypoints(
     a: Pose, b: Pose, obstacle: Obstacle, d_safe: float, heading: float | None, margin: float, turn: float
 ) -> list[tuple[float, float, float]]:
     (cx, cy), radius = _safety_radius(obstacle, d_safe, margin)
-    h = heading if heading is not None else math.atan2(b.y - a.y, b.x - a.x)
+    chord = math.atan2(b.y - a.y, b.x - a.x)
+    # The table's heading, and the chord's: on a long chord past a small
+    # obstacle the table's heading swings the path wide (20 % longer on a
+    # 400 m transit), the chord's barely deflects it.
+    headings = [chord] if heading is None or _same_angle(heading, chord) else [heading, chord]
     out = []
-    for side in (+1.0, -1.0):
-        # W = c + side * R * n, n the left normal of the heading: the heading
-        # is tangent to the safety circle at W.
-        xi = math.atan2(side * math.cos(h), -side * math.sin(h)) + turn
-        out.append((cx + radius * math.cos(xi), cy + radius * math.sin(xi), h))
+    for h in headings:
+        for side in (+1.0, -1.0):
+            # W = c + side * R * n, n the left normal of the heading: the
+            # heading is tangent to the safety circle at W.
+            xi = math.atan2(side * math.cos(h), -side * math.sin(h)) + turn
+            out.append((cx + radius * math.cos(xi), cy + radius * math.sin(xi), h))
     return out
+
+
+def _same_angle(p: float, q: float) -> bool:
+    return abs(math.remainder(p - q, math.tau)) < 1e-12
 
 
 def _paper_shells() -> Iterator[np.ndarray]:
