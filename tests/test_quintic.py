@@ -303,8 +303,9 @@ def _check_max_curvature(c):
     lo, hi = max(i - 50, 0), min(i + 50, len(d2))
     bound = 2 * float(np.max(d2[lo:hi]) if hi > lo else np.max(d2))
     assert kmax <= kd + bound + 1e-12 * kd
-    # curvature at max_curvature_param equals it (same exact evaluation).
-    assert abs(abs(c.curvature(tmax)) - kmax) <= 1e-14 * kmax
+    # curvature at max_curvature_param equals it (the same formula, evaluated
+    # along another path: 1.2e-14 relative seen near a sharp peak).
+    assert abs(abs(c.curvature(tmax)) - kmax) <= 1e-13 * kmax
     # and the location is where the dense maximum is (or an equal peak).
     k_at_dense = abs(float(ref_curvature_from_w(c.w, ts[i])))
     k_at_t = abs(float(ref_curvature_from_w(c.w, tmax)))

@@ -421,11 +421,31 @@ def test_no_nan_from_poses(prob, select):
         ((0, 0), (1, 0), (1, 0), (-1, 0)),  # U-turn, mirror tie
         ((0, 0), (1, 0), (-1, 0), (-1, 0)),  # backwards
         ((0, 0), (1, 0), (1e-9, 0), (1e-9, 0)),  # tiny tangents
-        ((0, 0), (1, 0), (1e6, 1e6), (1e6, -1e6)),  # huge tangents
-        ((0, 0), (1e-12, 0), (1, 0), (0, 1)),  # tiny chord
+        ((0, 0), (1, 0), (1e3, 1e3), (1e3, -1e3)),  # large tangents (1400 x chord)
+        ((0, 0), (1e-6, 0), (1e-4, 0), (0, 1e-4)),  # small chord (tangents 100 x)
         ((1e99, 1e99), (-1e99, -1e99), (1e99, 0), (0, 1e99)),  # supported maximum
     ],
 )
 def test_no_nan_extreme_but_valid(data):
     for c in P.hermite_all(*data):
         _no_nan(c)
+        # and every interpolant ends where asked (hermite.END_TOLERANCE)
+        p5 = complex(*data[1])
+        scale = max(abs(p5 - complex(*data[0])), *map(abs, data[0]), *map(abs, data[1]))
+        assert abs(complex(*c.control_points[-1]) - p5) <= 1e-12 * scale
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        ((0, 0), (1, 0), (1e6, 1e6), (1e6, -1e6)),  # tangents 1.4e6 x the chord
+        ((0, 0), (1e-12, 0), (1, 0), (0, 1)),  # chord 1e-12 x the tangents
+    ],
+    ids=["huge-tangents", "tiny-chord"],
+)
+def test_hermite_data_whose_curve_would_miss_its_end_is_refused(data):
+    """Tangents far larger than the chord: the terms summing to the chord
+    cancel, rounding moves the end by more than 1e-12 x the scale. Refused,
+    naming the magnitudes, not returned wrong."""
+    with pytest.raises(ValueError, match=r"tangent magnitudes too large.*\|d0\|"):
+        P.hermite_all(*data)

@@ -299,14 +299,23 @@ def timed_separation(
     s0_b: _Real | None = None,
     tol: _Real | None = None,
 ) -> TimedSeparation: ...
+@overload
 def separation_matrix(
-    paths: Sequence[PHPath | PHQuintic], speeds: npt.ArrayLike, tol: _Real | None = None, cutoff: _Real | None = None
+    paths: Sequence[PHPath | PHQuintic], speeds: npt.ArrayLike, tol: _Real | None = None, cutoff: _Real | None = None,
+    return_certified: Literal[False] = False,
 ) -> _F64:
     """(n, n) certified closest approach (m) of every pair flying at constant
     ``speeds`` (m/s) from the same start time, inf on the diagonal. With
     ``cutoff`` (m), pairs whose control-point boxes are farther apart than it
     get their box distance instead (a lower bound, > cutoff): a broad phase
-    for checks against a separation distance."""
+    for checks against a separation distance. With ``return_certified``,
+    also an (n, n) bool array, False where the search's node budget ran out
+    (the distance is then the closest approach found, an upper bound)."""
+@overload
+def separation_matrix(
+    paths: Sequence[PHPath | PHQuintic], speeds: npt.ArrayLike, tol: _Real | None = None, cutoff: _Real | None = None,
+    *, return_certified: Literal[True],
+) -> tuple[_F64, npt.NDArray[np.bool_]]: ...
 def moving_clearance(
     path: PHPath | PHQuintic, speed: _Real, obstacle: object, offsets: npt.ArrayLike, s0: _Real | None = None, tol: _Real | None = None
 ) -> MovingClearance: ...

@@ -11,6 +11,7 @@ use crate::geometry::{Aabb, Shape};
 use crate::quintic::PlanarPH;
 use crate::C;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Batches smaller than this run on the calling thread.
 pub const PARALLEL_THRESHOLD: usize = 4096;
@@ -48,11 +49,21 @@ pub fn fill_chunks<T: Send>(out: &mut [T], stride: usize, f: impl Fn(usize, &mut
 /// Collects per-element results; the error of the lowest failing index is
 /// reported (deterministically), prefixed with that index.
 pub(crate) fn collect_first_error<T>(results: Vec<PhResult<T>>) -> PhResult<Vec<T>> {
+    collect_first_error_from(0, results)
+}
+
+/// The results, or the first error (unprefixed).
+pub fn collect_all<T>(results: Vec<PhResult<T>>) -> PhResult<Vec<T>> {
+    results.into_iter().collect()
+}
+
+/// [`collect_first_error`] for results that start at row `base`.
+fn collect_first_error_from<T>(base: usize, results: Vec<PhResult<T>>) -> PhResult<Vec<T>> {
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {
             Ok(v) => out.push(v),
-            Err(PhError::InvalidInput(m)) => return Err(PhError::InvalidInput(format!("row {i}: {m}"))),
+            Err(PhError::InvalidInput(m)) => return Err(PhError::InvalidInput(format!("row {}: {m}", base + i))),
         }
     }
     Ok(out)
@@ -70,7 +81,17 @@ pub fn hermite_batch(p0: &[C], p5: &[C], d0: &[C], d1: &[C], sel: Select) -> PhR
             d1.len()
         )));
     }
-    collect_first_error(map_indexed(n, |i| hermite::hermite_select(p0[i], p5[i], d0[i], d1[i], sel)))
+    hermite_batch_rows(p0, p5, d0, d1, sel, 0..n)
+}
+
+/// [`hermite_batch`] for the rows `rows` only (errors name the row in the
+/// whole batch): the binding runs a batch in chunks between signal checks.
+pub fn hermite_batch_rows(p0: &[C], p5: &[C], d0: &[C], d1: &[C], sel: Select, rows: Range<usize>) -> PhResult<Vec<PlanarPH>> {
+    let base = rows.start;
+    collect_first_error_from(base, map_indexed(rows.len(), |k| {
+        let i = base + k;
+        hermite::hermite_select(p0[i], p5[i], d0[i], d1[i], sel)
+    }))
 }
 
 /// Tangent magnitudes for a batch: none (chord length), one for all, or one per row.
@@ -89,7 +110,7 @@ impl Magnitudes<'_> {
             Magnitudes::PerRow(v) => Some(v[i]),
         }
     }
-    fn check_len(&self, name: &str, n: usize) -> PhResult<()> {
+    pub fn check_len(&self, name: &str, n: usize) -> PhResult<()> {
         match self {
             Magnitudes::PerRow(v) if v.len() != n => {
                 Err(PhError::InvalidInput(format!("{name} has {} values for {n} pose pairs", v.len())))
@@ -107,7 +128,17 @@ pub fn poses_batch(starts: &[Pose], goals: &[Pose], k0: Magnitudes, k1: Magnitud
     }
     k0.check_len("k0", n)?;
     k1.check_len("k1", n)?;
-    collect_first_error(map_indexed(n, |i| hermite::from_poses(&starts[i], &goals[i], k0.get(i), k1.get(i), sel)))
+    poses_batch_rows(starts, goals, k0, k1, sel, 0..n)
+}
+
+/// [`poses_batch`] for the rows `rows` only (lengths checked by the caller;
+/// errors name the row in the whole batch).
+pub fn poses_batch_rows(starts: &[Pose], goals: &[Pose], k0: Magnitudes, k1: Magnitudes, sel: Select, rows: Range<usize>) -> PhResult<Vec<PlanarPH>> {
+    let base = rows.start;
+    collect_first_error_from(base, map_indexed(rows.len(), |k| {
+        let i = base + k;
+        hermite::from_poses(&starts[i], &goals[i], k0.get(i), k1.get(i), sel)
+    }))
 }
 
 pub fn lengths(curves: &[PlanarPH]) -> Vec<f64> {

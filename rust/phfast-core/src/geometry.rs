@@ -80,16 +80,9 @@ impl PolygonShape {
             if (b - a).norm() <= 1e-12 * scale {
                 return invalid(format!("polygon has a repeated vertex at index {i}"));
             }
-            for j in i + 1..n {
-                // Adjacent edges share a vertex; skip them.
-                if j == i + 1 || (i == 0 && j == n - 1) {
-                    continue;
-                }
-                let (c, d) = (vertices[j], vertices[(j + 1) % n]);
-                if segments_intersect(a, b, c, d) {
-                    return invalid(format!("polygon is self-intersecting: edges {i} and {j} cross"));
-                }
-            }
+        }
+        if let Some((i, j)) = first_crossing(&vertices) {
+            return invalid(format!("polygon is self-intersecting: edges {i} and {j} cross"));
         }
         // After the crossing test, so that a bow-tie is reported as such.
         let area = signed_area(&vertices);
@@ -165,7 +158,17 @@ impl PolygonShape {
 
     /// Distance from a point to the boundary (parry2d polyline projection).
     pub fn boundary_distance(&self, p: C) -> f64 {
-        self.boundary.distance_to_local_point(&Point::new(p.re, p.im), false)
+        let big = p.re.abs().max(p.im.abs()).max(self.aabb.min.norm()).max(self.aabb.max.norm());
+        if !(big > HUGE) {
+            return self.boundary.distance_to_local_point(&Point::new(p.re, p.im), false);
+        }
+        // Squared norms would overflow (parry squares them): the same query in
+        // a frame scaled by a power of two (exact), scaled back.
+        let s = (2.0f64).powi(-(big.log2().ceil() as i32));
+        let pts: Vec<Point<f64>> = self.vertices.iter().map(|v| Point::new(v.re * s, v.im * s)).collect();
+        let n = pts.len() as u32;
+        let idx: Vec<[u32; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
+        Polyline::new(pts, Some(idx)).distance_to_local_point(&Point::new(p.re * s, p.im * s), false) / s
     }
 
     /// Distance from a point to the solid polygon (0 inside).
@@ -177,6 +180,10 @@ impl PolygonShape {
         }
     }
 }
+
+/// Coordinates above this (2^500) are handled in a scaled frame: their
+/// squares would overflow.
+const HUGE: f64 = 3.273390607896142e150;
 
 /// An obstacle: a base shape and an inflation radius (m, >= 0).
 #[derive(Debug, Clone)]
@@ -299,6 +306,45 @@ pub fn segments_intersect(a: C, b: C, c: C, d: C) -> bool {
         || (o2 == 0.0 && on_segment(a, b, d))
         || (o3 == 0.0 && on_segment(c, d, a))
         || (o4 == 0.0 && on_segment(c, d, b))
+}
+
+/// A pair of non-adjacent edges `(i, j)`, `i < j`, that intersect, or None.
+/// Edge `i` joins vertices `i` and `i + 1`. A sweep over x: the edges in
+/// order of their left ends, each tested only against the edges whose
+/// x-ranges overlap it (those still active). O(n log n + n k) for k edges
+/// active at a time, which is small for the polygons of a scene; a comb of
+/// long edges spanning the same x-range is the O(n^2) worst case.
+pub fn first_crossing(vertices: &[C]) -> Option<(usize, usize)> {
+    let n = vertices.len();
+    let edge = |i: usize| (vertices[i], vertices[(i + 1) % n]);
+    let lo = |i: usize| { let (a, b) = edge(i); a.re.min(b.re) };
+    let hi = |i: usize| { let (a, b) = edge(i); a.re.max(b.re) };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&p, &q| lo(p).total_cmp(&lo(q)).then(p.cmp(&q)));
+    let adjacent = |i: usize, j: usize| i.abs_diff(j) == 1 || i.abs_diff(j) == n - 1;
+    let mut active: Vec<usize> = Vec::new();
+    let mut found: Option<(usize, usize)> = None;
+    for &e in &order {
+        let x = lo(e);
+        // Edges ending left of this one's start can meet no later edge.
+        active.retain(|&f| hi(f) >= x);
+        let (a, b) = edge(e);
+        for &f in &active {
+            if adjacent(e, f) {
+                continue;
+            }
+            let (c, d) = edge(f);
+            if segments_intersect(a, b, c, d) {
+                let pair = (e.min(f), e.max(f));
+                // The lowest pair, so the message does not depend on the sweep.
+                if found.is_none_or(|g| pair < g) {
+                    found = Some(pair);
+                }
+            }
+        }
+        active.push(e);
+    }
+    found
 }
 
 /// Distance from `p` to the segment `[a, b]` and the segment parameter.

@@ -20,6 +20,11 @@ pub const MAX_COORD: f64 = 1e100;
 /// solution leave f64's normal range and accuracy is silently lost.
 pub const MIN_CHORD: f64 = 1e-100;
 
+/// Every interpolant ends within this fraction of the scene's scale
+/// (max of the chord and the coordinates' magnitudes) of the goal, or is
+/// refused.
+pub const END_TOLERANCE: f64 = 1e-12;
+
 /// A planar pose: position (m) and heading (radians, normalised to [0, 2pi)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -32,7 +37,8 @@ pub struct Pose {
 /// two spellings of a U-turn give the same curve.
 pub fn normalize_angle(a: f64) -> f64 {
     let r = a.rem_euclid(TAU);
-    if r >= TAU {
+    // rem_euclid keeps the sign of a zero (-2pi -> -0.0) and may round up to TAU.
+    if r >= TAU || r == 0.0 {
         0.0
     } else {
         r
@@ -70,6 +76,12 @@ pub enum Select {
 
 /// The four interpolants, in the order (w2 sign, w1 sign) = (+,+), (+,-), (-,+), (-,-).
 pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
+    hermite_all_named(p0, p5, d0, d1, ("|d0|", "|d1|"))
+}
+
+/// [`hermite_all`], its messages naming the end derivatives' magnitudes
+/// `names` (the caller's arguments, e.g. `k0`, `k1`).
+fn hermite_all_named(p0: C, p5: C, d0: C, d1: C, names: (&str, &str)) -> PhResult<[PlanarPH; 4]> {
     for (name, z) in [("p0", p0), ("p5", p5), ("d0", d0), ("d1", d1)] {
         check_finite(|| format!("{name}.x"), z.re)?;
         check_finite(|| format!("{name}.y"), z.im)?;
@@ -112,6 +124,25 @@ pub fn hermite_all(p0: C, p5: C, d0: C, d1: C) -> PhResult<[PlanarPH; 4]> {
     for c in &out {
         if c.w.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
             return invalid("Hermite data too large: the interpolant overflows f64");
+        }
+        c.check_representable("d0, d1")?;
+    }
+    // The interpolant must end where asked: with end derivatives far larger
+    // than the chord, the terms that sum to the chord cancel and rounding
+    // moves the end. Refused rather than returned wrong.
+    let scale = chord.norm().max(p0.re.abs()).max(p0.im.abs()).max(p5.re.abs()).max(p5.im.abs());
+    for c in &out {
+        let miss = (c.end_point() - p5).norm();
+        if !(miss <= END_TOLERANCE * scale) {
+            return invalid(format!(
+                "tangent magnitudes too large for the chord ({} = {:e}, {} = {:e}, chord {:e} m): \
+                 rounding would move the end by {miss:e} m, more than {END_TOLERANCE:e} x {scale:e} m",
+                names.0,
+                d0.norm(),
+                names.1,
+                d1.norm(),
+                chord.norm()
+            ));
         }
     }
     Ok(out)
@@ -213,7 +244,7 @@ pub fn from_poses_all(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64
     let chord = (p5 - p0).norm_sqr().sqrt();
     let k0 = tangent_magnitude("k0", k0, chord)?;
     let k1 = tangent_magnitude("k1", k1, chord)?;
-    hermite_all(p0, p5, start.direction() * k0, goal.direction() * k1)
+    hermite_all_named(p0, p5, start.direction() * k0, goal.direction() * k1, ("k0", "k1"))
 }
 
 fn tangent_magnitude(name: &str, k: Option<f64>, chord: f64) -> PhResult<f64> {

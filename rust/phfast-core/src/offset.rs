@@ -46,6 +46,10 @@ impl RationalOffset {
         let ny = power_to_bernstein(&num.map(|z| z.im), 9);
         let weights: [f64; 10] = std::array::from_fn(|k| w[k]);
         let points: [C; 10] = std::array::from_fn(|k| C::new(nx[k], ny[k]) / w[k]);
+        let finite = |z: &C| z.re.is_finite() && z.im.is_finite();
+        if !(weights.iter().all(|w| w.is_finite() && *w > 0.0) && points.iter().all(finite)) {
+            return invalid(format!("offset distance d = {d:e} is too large for this curve: the offset's control points overflow float64"));
+        }
         Ok(RationalOffset { distance: d, weights, points })
     }
 

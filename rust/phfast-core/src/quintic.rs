@@ -50,6 +50,11 @@ pub struct Derived {
     pub d: [f64; 5],
 }
 
+/// The smallest curve size, relative to its position, that phfast accepts
+/// (2^-40): below it, fewer than about four significant digits of the
+/// curve's shape would survive being added to its start point.
+pub const REPRESENTABLE_RATIO: f64 = 9.094947017729282e-13;
+
 impl PlanarPH {
     /// Builds a curve, rejecting non-finite data and a generator that is
     /// identically zero (a degenerate, zero-length curve).
@@ -63,7 +68,49 @@ impl PlanarPH {
         if w.iter().all(|z| z.norm_sqr() == 0.0) {
             return invalid("w must not be identically zero (the curve would be a point)");
         }
-        Ok(PlanarPH { p0, w })
+        let c = PlanarPH { p0, w };
+        c.check_representable("w")?;
+        Ok(c)
+    }
+
+    /// Refuses a curve that floating point cannot carry faithfully, naming
+    /// `what` (the argument at fault): control points that overflow, a
+    /// curve smaller than [`crate::hermite::MIN_CHORD`] (its derivatives
+    /// underflow), or one so small against its position (below 2^-40 =
+    /// 9.1e-13 of `|p0|`) that adding it to `p0` loses it.
+    pub fn check_representable(&self, what: &str) -> PhResult<()> {
+        let [w0, w1, w2] = self.w;
+        let rel = [w0 * w0 / 5.0, w0 * w1 / 5.0, (w1 * w1 * 2.0 + w0 * w2) / 15.0, w1 * w2 / 5.0, w2 * w2 / 5.0];
+        let mut offset = C::new(0.0, 0.0);
+        let mut extent: f64 = 0.0;
+        for r in rel {
+            offset += r;
+            if !(offset.re.is_finite() && offset.im.is_finite()) {
+                return invalid(format!("{what}: the curve's control points overflow float64 (|w| too large)"));
+            }
+            extent = extent.max(offset.re.abs().max(offset.im.abs()));
+        }
+        let size = w0.norm().max(w1.norm()).max(w2.norm());
+        if !(size * size >= crate::hermite::MIN_CHORD) {
+            return invalid(format!(
+                "{what}: the curve is smaller than the supported {:e} m (|w|^2 = {:e})",
+                crate::hermite::MIN_CHORD,
+                size * size
+            ));
+        }
+        let far = self.p0.re.abs().max(self.p0.im.abs());
+        if extent < far * REPRESENTABLE_RATIO {
+            return invalid(format!(
+                "{what}: the curve (about {extent:e} m across) is too small for its position (|p0| = {far:e} m): \
+                 below {REPRESENTABLE_RATIO:e} of it, adding it to p0 would lose it"
+            ));
+        }
+        for z in self.control_points() {
+            if !(z.re.is_finite() && z.im.is_finite()) {
+                return invalid(format!("{what}: the curve's control points overflow float64"));
+            }
+        }
+        Ok(())
     }
 
     pub fn derived(&self) -> Derived {

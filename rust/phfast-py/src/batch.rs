@@ -2,7 +2,8 @@
 //! GIL released; metrics are computed on first access and cached.
 
 use crate::convert;
-use crate::errors::{core, guarded, invalid_input};
+use crate::errors::{from_core, guarded, invalid_input};
+use crate::limits;
 use crate::quintic::PyQuintic;
 use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use phfast_core::batch::{self, Magnitudes};
@@ -41,14 +42,15 @@ impl PyBatch {
     fn cached<'a, T: Send + Sync>(
         &'a self,
         py: Python<'_>,
-        cell: &'a OnceLock<T>,
-        f: impl FnOnce(&[PlanarPH]) -> T + Send,
-    ) -> PyResult<&'a T> {
+        cell: &'a OnceLock<Vec<T>>,
+        f: impl Fn(&[PlanarPH]) -> Vec<T> + Sync,
+    ) -> PyResult<&'a Vec<T>> {
         if let Some(v) = cell.get() {
             return Ok(v);
         }
         let curves = &self.curves;
-        let v = py.detach(|| guarded(|| f(curves)))?;
+        // In chunks, so that Ctrl-C interrupts a long batch.
+        let v = limits::interruptible_ok(py, "batch", curves.len(), limits::CHUNK_ITEMS, |r| f(&curves[r]))?;
         Ok(cell.get_or_init(|| v))
     }
 }
@@ -109,16 +111,13 @@ impl PyBatch {
     #[getter]
     fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let curves = &self.curves;
-        let flat = py.detach(|| {
-            let mut out = vec![0.0; curves.len() * 12];
-            batch::fill_chunks(&mut out, 12, |i, row| {
-                for (k, z) in curves[i].control_points().iter().enumerate() {
-                    row[2 * k] = z.re;
-                    row[2 * k + 1] = z.im;
-                }
-            });
-            out
-        });
+        let mut flat = limits::zeros("control_points", &[curves.len(), 6, 2])?;
+        limits::fill_interruptible(py, &mut flat, 12, limits::CHUNK_ITEMS, |i, row| {
+            for (k, z) in curves[i].control_points().iter().enumerate() {
+                row[2 * k] = z.re;
+                row[2 * k + 1] = z.im;
+            }
+        })?;
         PyArray1::from_vec(py, flat).reshape([curves.len(), 6, 2])
     }
 
@@ -142,18 +141,24 @@ impl PyBatch {
             }
         };
         let (n, m) = (self.curves.len(), ts.len());
-        // Write straight into the numpy buffer, without the GIL.
-        let out = unsafe { PyArray3::<f64>::new(py, [n, m, 2], false) };
-        {
-            let mut rw = out.readwrite();
-            let slice = rw.as_slice_mut().map_err(|e| invalid_input(e.to_string()))?;
-            let curves = &self.curves;
-            py.detach(|| guarded(|| batch::sample_points(curves, &ts, slice)))?;
+        // Sized before allocating; filled in chunks of curves without the
+        // GIL, Ctrl-C checked between chunks.
+        let mut flat = limits::zeros("t", &[n, m, 2])?;
+        let per_chunk = ((limits::CHUNK_ITEMS * 16) / m.max(1)).max(1);
+        let curves = &self.curves;
+        if m > 0 {
+            for (k, part) in flat.chunks_mut(per_chunk * 2 * m).enumerate() {
+                let lo = k * per_chunk;
+                let hi = (lo + per_chunk).min(n);
+                py.detach(|| guarded(|| batch::sample_points(&curves[lo..hi], &ts, part)))?;
+                py.check_signals()?;
+            }
         }
+        let out = PyArray1::from_vec(py, flat);
         if scalar {
             Ok(out.reshape([n, 2])?.into_any())
         } else {
-            Ok(out.into_any())
+            Ok(out.reshape([n, m, 2])?.into_any())
         }
     }
 
@@ -207,7 +212,18 @@ pub fn hermite_batch(
     let sel = convert::select_opt(select)?;
     let (p0, p5) = (complex_rows(p0, "p0")?, complex_rows(p5, "p5")?);
     let (d0, d1) = (complex_rows(d0, "d0")?, complex_rows(d1, "d1")?);
-    let curves = py.detach(|| core(|| batch::hermite_batch(&p0, &p5, &d0, &d1, sel)))?;
+    let n = p0.len();
+    if p5.len() != n || d0.len() != n || d1.len() != n {
+        return Err(invalid_input(format!(
+            "batch lengths differ: p0 {n}, p5 {}, d0 {}, d1 {}",
+            p5.len(),
+            d0.len(),
+            d1.len()
+        )));
+    }
+    let curves = limits::interruptible(py, "p0", n, limits::CHUNK_ITEMS, |r| {
+        batch::hermite_batch_rows(&p0, &p5, &d0, &d1, sel, r)
+    })?;
     Ok(PyBatch::new(curves))
 }
 
@@ -260,6 +276,15 @@ pub fn poses_batch(
     let g = to_poses(convert::rows::<3>(goals, "goals")?, "goals")?;
     let m0 = magnitudes(k0, "k0")?;
     let m1 = magnitudes(k1, "k1")?;
-    let curves = py.detach(|| core(|| batch::poses_batch(&s, &g, as_mag(&m0), as_mag(&m1), sel)))?;
+    let n = s.len();
+    if g.len() != n {
+        return Err(invalid_input(format!("{n} start poses but {} goal poses", g.len())));
+    }
+    let (k0, k1) = (as_mag(&m0), as_mag(&m1));
+    k0.check_len("k0", n).map_err(from_core)?;
+    k1.check_len("k1", n).map_err(from_core)?;
+    let curves = limits::interruptible(py, "starts", n, limits::CHUNK_ITEMS, |r| {
+        batch::poses_batch_rows(&s, &g, k0, k1, sel, r)
+    })?;
     Ok(PyBatch::new(curves))
 }

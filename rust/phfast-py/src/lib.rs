@@ -6,6 +6,7 @@ mod batch;
 mod convert;
 mod errors;
 mod grid;
+mod limits;
 mod params;
 mod path;
 mod pose;

@@ -199,10 +199,13 @@ impl PyPath {
             return Err(invalid_input(format!("n must be >= 2, got {n}")));
         }
         let len = self.path.length();
-        let flat: Vec<f64> = (0..n).flat_map(|i| {
-            let z = self.path.point_at_length(len * i as f64 / (n - 1) as f64);
-            [z.re, z.im]
-        }).collect();
+        let mut flat = crate::limits::zeros("n", &[n, 2])?;
+        let path = &self.path;
+        crate::limits::fill_interruptible(py, &mut flat, 2, crate::limits::CHUNK_ITEMS, |i, row| {
+            let z = path.point_at_length(len * i as f64 / (n - 1) as f64);
+            row[0] = z.re;
+            row[1] = z.im;
+        })?;
         PyArray1::from_vec(py, flat).reshape([n, 2])
     }
 

@@ -142,15 +142,19 @@ pub fn timed_separation(
 /// ``inf`` on the diagonal. Pairs run in parallel without the GIL. With
 /// ``cutoff`` (m), pairs whose control-point boxes are farther apart get that
 /// box distance (a lower bound above the cutoff), not a certified search.
+/// With ``return_certified``, also an ``(n, n)`` bool array: False where the
+/// search's node budget ran out before ``tol`` was met (the distance is then
+/// the closest approach found, an upper bound).
 #[pyfunction]
-#[pyo3(signature = (paths, speeds, tol = None, cutoff = None))]
+#[pyo3(signature = (paths, speeds, tol = None, cutoff = None, return_certified = false))]
 pub fn separation_matrix<'py>(
     py: Python<'py>,
     paths: &Bound<'py, PyAny>,
     speeds: &Bound<'py, PyAny>,
     tol: Option<&Bound<'py, PyAny>>,
     cutoff: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    return_certified: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let tol = convert::opt_positive(tol, "tol")?;
     let cutoff = cutoff_arg(cutoff)?;
     let ps: Vec<Path> = paths
@@ -171,7 +175,9 @@ pub fn separation_matrix<'py>(
     // cutoff are never closer in space, let alone in time: their box
     // distance is reported (a lower bound above the cutoff).
     let boxes: Vec<_> = ps.iter().map(|p| p.control_box()).collect();
-    let mut m = vec![f64::INFINITY; n * n];
+    let mut m = crate::limits::zeros("paths", &[n, n])?;
+    m.fill(f64::INFINITY);
+    let mut certified = vec![true; if return_certified { n * n } else { 0 }];
     let mut pairs: Vec<(usize, usize)> = Vec::new();
     for i in 0..n {
         for j in i + 1..n {
@@ -185,26 +191,33 @@ pub fn separation_matrix<'py>(
             }
         }
     }
-    let res = py.detach(|| {
-        guarded(|| {
-            batch::map_indexed(pairs.len(), |k| {
-                let (i, j) = pairs[k];
-                separation::timed_separation(
-                    Flight { path: &ps[i], s0: 0.0, speed: v[i] },
-                    Flight { path: &ps[j], s0: 0.0, speed: v[j] },
-                    tol,
-                    MAX_NODES,
-                )
-            })
-        })
+    // In chunks of pairs without the GIL, Ctrl-C checked between them.
+    let res = crate::limits::interruptible(py, "paths", pairs.len(), 256, |r| {
+        batch::collect_all(batch::map_indexed(r.len(), |k| {
+            let (i, j) = pairs[r.start + k];
+            separation::timed_separation(
+                Flight { path: &ps[i], s0: 0.0, speed: v[i] },
+                Flight { path: &ps[j], s0: 0.0, speed: v[j] },
+                tol,
+                MAX_NODES,
+            )
+        }))
     })?;
-    for (k, r) in res.into_iter().enumerate() {
-        let d = core(|| r)?.distance;
+    for (k, sep) in res.into_iter().enumerate() {
         let (i, j) = pairs[k];
-        m[i * n + j] = d;
-        m[j * n + i] = d;
+        m[i * n + j] = sep.distance;
+        m[j * n + i] = sep.distance;
+        if return_certified {
+            certified[i * n + j] = sep.certified;
+            certified[j * n + i] = sep.certified;
+        }
     }
-    PyArray1::from_vec(py, m).reshape([n, n])
+    let dist = PyArray1::from_vec(py, m).reshape([n, n])?;
+    if return_certified {
+        let flags = PyArray1::from_vec(py, certified).reshape([n, n])?;
+        return Ok(pyo3::types::PyTuple::new(py, [dist.into_any(), flags.into_any()])?.into_any());
+    }
+    Ok(dist.into_any())
 }
 
 /// Closest approach of a vehicle flying ``path`` at ``speed`` (m/s) from arc

@@ -308,18 +308,26 @@ impl PyQuintic {
         if n < 2 {
             return Err(invalid_input(format!("n must be an integer >= 2, got {n}")));
         }
-        let n = n as usize;
-        let ts: Vec<f64> = match uniform {
-            "param" => (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
-            "arc" => {
-                let len = self.curve.length();
-                let ss: Vec<f64> = (0..n).map(|i| len * i as f64 / (n - 1) as f64).collect();
-                self.curve.params_at_lengths(&ss)
-            }
-            other => return Err(invalid_input(format!("uniform must be 'arc' or 'param', got {other:?}"))),
-        };
-        let mut out = vec![0.0; 2 * n];
-        phfast_core::batch::sample_points(std::slice::from_ref(&self.curve), &ts, &mut out);
+        let n = usize::try_from(n).map_err(|_| invalid_input(format!("n = {n} is too large")))?;
+        // Sized before allocating; computed in chunks without the GIL, Ctrl-C
+        // checked between chunks.
+        let mut out = crate::limits::zeros("n", &[n, 2])?;
+        let (curve, len, arc) = (&self.curve, self.curve.length(), uniform == "arc");
+        let step = crate::limits::CHUNK_ITEMS;
+        for (k, part) in out.chunks_mut(2 * step).enumerate() {
+            let lo = k * step;
+            let hi = (lo + step).min(n);
+            py.detach(|| guarded(|| {
+                let ts: Vec<f64> = if arc {
+                    let ss: Vec<f64> = (lo..hi).map(|i| len * i as f64 / (n - 1) as f64).collect();
+                    curve.params_at_lengths(&ss)
+                } else {
+                    (lo..hi).map(|i| i as f64 / (n - 1) as f64).collect()
+                };
+                phfast_core::batch::sample_points(std::slice::from_ref(curve), &ts, part);
+            }))?;
+            py.check_signals()?;
+        }
         PyArray1::from_vec(py, out).reshape([n, 2])
     }
 
@@ -356,7 +364,9 @@ impl PyQuintic {
         if !(0.0 <= a && a < b && b <= 1.0) {
             return Err(invalid_input(format!("sub_curve needs 0 <= t0 < t1 <= 1, got t0 = {a}, t1 = {b}")));
         }
-        Ok(PyQuintic::wrap(self.curve.sub_curve(a, b)))
+        let piece = self.curve.sub_curve(a, b);
+        piece.check_representable("t1 - t0").map_err(crate::errors::from_core)?;
+        Ok(PyQuintic::wrap(piece))
     }
 
     /// The same curve traversed from end to start.

@@ -26,9 +26,10 @@ impl PyShape {
 
     /// A simple polygon (convex or not) from an ``(n, 2)`` vertex array.
     #[staticmethod]
-    fn polygon(vertices: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn polygon(py: Python<'_>, vertices: &Bound<'_, PyAny>) -> PyResult<Self> {
         let v: Vec<C> = convert::rows::<2>(vertices, "vertices")?.into_iter().map(|[x, y]| C::new(x, y)).collect();
-        core(|| Shape::polygon(v)).map(PyShape)
+        // The simplicity test is the long part of a large polygon: without the GIL.
+        py.detach(|| core(|| Shape::polygon(v))).map(PyShape)
     }
 
     /// A ``width`` x ``height`` rectangle (m) centred at ``center``, rotated
