@@ -319,3 +319,10 @@ def separation_matrix(
 def moving_clearance(
     path: PHPath | PHQuintic, speed: _Real, obstacle: object, offsets: npt.ArrayLike, s0: _Real | None = None, tol: _Real | None = None
 ) -> MovingClearance: ...
+
+#: The largest single array phfast allocates on request (bytes, 8 GiB):
+#: larger requests raise MemoryError naming the argument, before allocating.
+MAX_OUTPUT_BYTES: int
+
+def _panic_for_tests(message: str) -> None:
+    """Test hook: a Rust panic inside phfast's guard, raised as PhFastError."""

@@ -162,13 +162,16 @@ impl PolygonShape {
         if !(big > HUGE) {
             return self.boundary.distance_to_local_point(&Point::new(p.re, p.im), false);
         }
-        // Squared norms would overflow (parry squares them): the same query in
-        // a frame scaled by a power of two (exact), scaled back.
-        let s = (2.0f64).powi(-(big.log2().ceil() as i32));
-        let pts: Vec<Point<f64>> = self.vertices.iter().map(|v| Point::new(v.re * s, v.im * s)).collect();
-        let n = pts.len() as u32;
-        let idx: Vec<[u32; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
-        Polyline::new(pts, Some(idx)).distance_to_local_point(&Point::new(p.re * s, p.im * s), false) / s
+        // Squared norms would overflow (parry squares them): edge by edge in
+        // a frame scaled by a power of two (exact) that brings the largest
+        // coordinate under 2^501, scaled back. The polygon may shrink to tiny
+        // (even subnormal) sizes there; the distance is then dominated by the
+        // point's, to full relative precision.
+        let e = big.log2().ceil().min(1023.0) as i32 - 500;
+        let s = (2.0f64).powi(-e);
+        let q = p * s;
+        let d = self.edges().map(|(a, b)| point_segment(q, a * s, b * s).0).fold(f64::INFINITY, f64::min);
+        d / s
     }
 
     /// Distance from a point to the solid polygon (0 inside).

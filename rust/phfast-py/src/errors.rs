@@ -67,3 +67,11 @@ pub fn guarded<T>(f: impl FnOnce() -> T) -> PyResult<T> {
 pub fn core<T>(f: impl FnOnce() -> Result<T, PhError>) -> PyResult<T> {
     guarded(f)?.map_err(from_core)
 }
+
+/// Test hook: panics inside the guard, to show that a panic arrives in
+/// Python as `PhFastError` (an `Exception`), never as pyo3's
+/// `PanicException` (a `BaseException`).
+#[pyfunction]
+pub fn _panic_for_tests(message: &str) -> PyResult<()> {
+    guarded(|| panic!("{message}"))
+}

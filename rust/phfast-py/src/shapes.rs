@@ -2,7 +2,7 @@
 //! classes (Circle, Rectangle, Polygon), and converting any of them.
 
 use crate::convert;
-use crate::errors::{core, type_error};
+use crate::errors::{core, guarded, type_error};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use phfast_core::geometry::Shape;
 use phfast_core::C;
@@ -48,15 +48,15 @@ impl PyShape {
     }
 
     /// Smallest enclosing circle ``((x, y), radius)``.
-    fn enclosing_circle(&self) -> ((f64, f64), f64) {
-        let (c, r) = self.0.enclosing_circle();
-        ((c.re, c.im), r)
+    fn enclosing_circle(&self) -> PyResult<((f64, f64), f64)> {
+        let (c, r) = guarded(|| self.0.enclosing_circle())?;
+        Ok(((c.re, c.im), r))
     }
 
     /// Distance (m) from a point to the shape, 0 inside.
     fn distance_to_point(&self, p: &Bound<'_, PyAny>) -> PyResult<f64> {
         let p = convert::point(p, "point")?;
-        Ok(self.0.distance_to_point(p))
+        guarded(|| self.0.distance_to_point(p))
     }
 
     /// Bounding box ``(xmin, ymin, xmax, ymax)``.
