@@ -2,6 +2,8 @@
 //! returning the matching shape (points as `(..., 2)`).
 
 use crate::convert::{self, Params};
+use crate::errors::guarded;
+use crate::limits;
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArray1};
 use phfast_core::C;
@@ -12,10 +14,11 @@ use pyo3::types::PyFloat;
 pub fn scalar<'py>(t: &Bound<'py, PyAny>, name: &str, f: impl Fn(f64) -> f64) -> PyResult<Bound<'py, PyAny>> {
     let py = t.py();
     match convert::params(t, name)? {
-        Params::Scalar(v) => Ok(PyFloat::new(py, f(v)).into_any()),
+        Params::Scalar(v) => Ok(PyFloat::new(py, guarded(|| f(v))?).into_any()),
         Params::Array(a) => {
             let v = a.as_array();
-            let out: Vec<f64> = v.iter().map(|&x| f(x)).collect();
+            let mut out: Vec<f64> = limits::with_capacity(name, v.len())?;
+            guarded(|| out.extend(v.iter().map(|&x| f(x))))?;
             let arr = ArrayD::from_shape_vec(IxDyn(v.shape()), out).expect("shape matches");
             Ok(arr.into_pyarray(py).into_any())
         }
@@ -27,19 +30,21 @@ pub fn vector<'py>(t: &Bound<'py, PyAny>, name: &str, f: impl Fn(f64) -> C) -> P
     let py = t.py();
     match convert::params(t, name)? {
         Params::Scalar(v) => {
-            let z = f(v);
+            let z = guarded(|| f(v))?;
             Ok(PyArray1::from_vec(py, vec![z.re, z.im]).into_any())
         }
         Params::Array(a) => {
             let v = a.as_array();
             let mut shape = v.shape().to_vec();
             shape.push(2);
-            let mut out = Vec::with_capacity(2 * v.len());
-            for &x in v.iter() {
-                let z = f(x);
-                out.push(z.re);
-                out.push(z.im);
-            }
+            let mut out: Vec<f64> = limits::with_capacity(name, 2 * v.len())?;
+            guarded(|| {
+                for &x in v.iter() {
+                    let z = f(x);
+                    out.push(z.re);
+                    out.push(z.im);
+                }
+            })?;
             let arr = ArrayD::from_shape_vec(IxDyn(&shape), out).expect("shape matches");
             Ok(arr.into_pyarray(py).into_any())
         }

@@ -54,15 +54,18 @@ impl PyPath {
         let a = self.lengths_arg(s)?;
         let v = a.as_array();
         if v.ndim() == 0 {
-            let z = f(*v.iter().next().unwrap_or(&0.0));
+            let z = guarded(|| f(*v.iter().next().unwrap_or(&0.0)))?;
             return Ok(PyArray1::from_vec(py, vec![z.re, z.im]).into_any());
         }
         let mut shape = v.shape().to_vec();
         shape.push(2);
-        let out: Vec<f64> = v.iter().flat_map(|&x| {
-            let z = f(x);
-            [z.re, z.im]
-        }).collect();
+        let mut out: Vec<f64> = crate::limits::with_capacity("s", 2 * v.len())?;
+        guarded(|| {
+            out.extend(v.iter().flat_map(|&x| {
+                let z = f(x);
+                [z.re, z.im]
+            }))
+        })?;
         Ok(ArrayD::from_shape_vec(IxDyn(&shape), out).expect("shape matches").into_pyarray(py).into_any())
     }
 }
