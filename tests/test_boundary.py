@@ -106,9 +106,13 @@ def test_a_generator_whose_control_points_overflow_is_refused():
 
 
 def test_a_curve_too_small_for_its_position_is_refused():
-    """PHQuintic((1e308,1e308), [1,1,1]) used to collapse onto p0."""
-    with pytest.raises(ValueError, match="too small for its position"):
+    """PHQuintic((1e308,1e308), [1,1,1]) used to collapse onto p0: now
+    beyond the supported magnitude (hermite.MAX_COORD = 1e100); within it, a
+    curve too small for its position is refused too."""
+    with pytest.raises(ValueError, match=r"p0 = \(1e308, 1e308\) is beyond the supported magnitude 1e100"):
         PHQuintic((1e308, 1e308), [1, 1, 1])
+    with pytest.raises(ValueError, match="too small for its position"):
+        PHQuintic((1e90, 1e90), [1, 1, 1])
     # A millimetre curve at UTM-like coordinates is fine.
     c = PHQuintic((6.4e6, 6.4e6), [0.03, 0.03, 0.03])
     assert np.isfinite(c.length) and c.length > 0
@@ -284,3 +288,22 @@ def test_batches_are_bitwise_equal_with_1_2_and_4_threads():
         assert r.returncode == 0, r.stderr[-2000:]
         digests[threads] = r.stdout.strip()
     assert len(set(digests.values())) == 1, digests
+
+
+def test_a_huge_branch_index_is_a_value_error():
+    """select=2**63 raised OverflowError (found by the atheris target)."""
+    with pytest.raises(ValueError, match="select as a branch index must be 0..3"):
+        PHQuintic.hermite((0, 0), (1, 1), (1, 0), (1, 0), select=2**63)
+    with pytest.raises(ValueError, match="select"):
+        _core.poses_batch(np.zeros((2, 3)), np.ones((2, 3)), select=2**63)
+
+
+@pytest.mark.parametrize("speed", [1e-310, 1e-7, 1e7])
+def test_speeds_outside_the_supported_range_are_refused_naming_the_argument(speed):
+    """Speeds of 1e-310 gave a false certificate (found by the fuzz targets)."""
+    a = PHPath([PHQuintic.from_poses((0, 0, 0), (10, 0, 0))])
+    b = PHPath([PHQuintic.from_poses((5, -5, math.pi / 2), (5, 5, math.pi / 2))])
+    with pytest.raises(ValueError, match="^speed_a must lie in"):
+        _core.timed_separation(a, speed, b, 1.0)
+    with pytest.raises(ValueError, match=r"^speeds\[1\] must lie in"):
+        _core.separation_matrix([a, b], [1.0, speed])

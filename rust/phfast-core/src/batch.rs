@@ -248,8 +248,10 @@ pub fn min_clearance_of(curve: &PlanarPH, shapes: &[Shape], boxes: &[Aabb], cuto
         (Some(j), None) => clearance::clearance(curve, &shapes[j]).distance,
         (None, _) => f64::INFINITY,
     };
+    // The nearest box always (its lower bound may round above its exact
+    // clearance), and every box that could hold something nearer.
     let mut order: Vec<(f64, usize)> =
-        lbs.iter().enumerate().filter(|(_, lb)| **lb <= bound).map(|(j, lb)| (*lb, j)).collect();
+        lbs.iter().enumerate().filter(|(j, lb)| **lb <= bound || Some(*j) == nearest).map(|(j, lb)| (*lb, j)).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
         if lb > c {

@@ -224,7 +224,7 @@ fn circle_clearance(curve: &PlanarPH, cp: &CurvePolys, center: C, radius: f64) -
     let (d, t) = best;
     if d <= radius {
         // Report the first entry into the disk as the contact parameter.
-        let entry = first_contact(curve, &Shape::Circle { center, radius }, 0.0).map(|(t, _)| t).unwrap_or(t);
+        let entry = contact_from_roots(curve, &Shape::Circle { center, radius }, 0.0).map(|(t, _)| t).unwrap_or(t);
         return Clearance { distance: 0.0, t: entry, point: curve.point(entry), intersects: true };
     }
     Clearance { distance: d - radius, t, point: curve.point(t), intersects: false }
@@ -262,7 +262,7 @@ fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rou
     let contact = |t_base: f64| {
         let t = if rounding > 0.0 {
             let shape = Shape::Polygon { polygon: std::sync::Arc::new(poly.clone()), rounding };
-            first_contact(curve, &shape, 0.0).map(|(t, _)| t).unwrap_or(t_base)
+            contact_from_roots(curve, &shape, 0.0).map(|(t, _)| t).unwrap_or(t_base)
         } else {
             t_base
         };
@@ -336,6 +336,41 @@ fn polygon_clearance(curve: &PlanarPH, cp: &CurvePolys, poly: &PolygonShape, rou
 /// of the obstacle, with the curve point there; `None` if it never does.
 pub fn first_contact(curve: &PlanarPH, shape: &Shape, margin: f64) -> Option<(f64, C)> {
     let margin = margin.max(0.0);
+    if let Some(found) = contact_from_roots(curve, shape, margin) {
+        return Some(found);
+    }
+    // The reach polynomials can lose a crossing when the curve is far from
+    // the origin and fast near its end (their roots lose precision): the
+    // exact clearance is the safety net. If it says the curve comes within
+    // `margin`, the contact is located by sampling up to the clearance's
+    // parameter and bisecting the first change.
+    let c = clearance(curve, shape);
+    if !(c.distance <= margin) {
+        return None;
+    }
+    let inside = |t: f64| shape.distance_to_point(curve.point(t)) <= margin;
+    const SAMPLES: usize = 1024;
+    let mut prev = 0.0;
+    let mut hit = c.t;
+    for i in 1..=SAMPLES {
+        let t = c.t * i as f64 / SAMPLES as f64;
+        if inside(t) {
+            hit = t;
+            break;
+        }
+        prev = t;
+    }
+    let (mut lo, mut hi) = (prev, hit);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if inside(mid) { hi = mid } else { lo = mid }
+    }
+    Some((hi, curve.point(hi)))
+}
+
+/// [`first_contact`] from the roots of the reach polynomials only (no
+/// fallback): what the clearance itself uses to report the entry point.
+fn contact_from_roots(curve: &PlanarPH, shape: &Shape, margin: f64) -> Option<(f64, C)> {
     let start = curve.point(0.0);
     if shape.distance_to_point(start) <= margin {
         return Some((0.0, start));
@@ -369,8 +404,12 @@ pub fn first_contact(curve: &PlanarPH, shape: &Shape, margin: f64) -> Option<(f6
         }
     }
     cands.sort_by(|a, b| a.total_cmp(b));
-    let scale = shape.scale();
-    let tol = 1e-9 * scale;
+    // Relative to the scene (no absolute floor: a 1e-20 m scene gets a
+    // 1e-29 m tolerance), plus the rounding of far-from-origin positions.
+    let (sb, cb) = (shape.aabb(), cp.aabb);
+    let extent = (sb.max - sb.min).norm().max((cb.max - cb.min).norm());
+    let position = sb.max.norm().max(sb.min.norm()).max(cb.max.norm()).max(cb.min.norm());
+    let tol = 1e-9 * extent.max(1e-4 * position);
     cands.into_iter().map(|t| (t, curve.point(t))).find(|(_, p)| shape.distance_to_point(*p) <= margin + tol)
 }
 

@@ -12,8 +12,11 @@ pub fn sqrt(z: C) -> C {
     if x == 0.0 && y == 0.0 {
         return C::new(0.0, y);
     }
-    // |z| without hypot's overflow guard: inputs are bounded (see MAX_COORD).
-    let r = (x * x + y * y).sqrt();
+    // |z| without hypot's guard where the squares are safe (the common case,
+    // and bitwise what it always was); hypot where they would under- or
+    // overflow (tiny tangent magnitudes give |z| ~ 1e-160).
+    let m = x.abs().max(y.abs());
+    let r = if m > 1e-150 && m < 1e150 { (x * x + y * y).sqrt() } else { x.hypot(y) };
     if x >= 0.0 {
         let t = (0.5 * (r + x)).sqrt();
         C::new(t, y / (2.0 * t))

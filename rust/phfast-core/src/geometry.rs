@@ -71,6 +71,14 @@ impl PolygonShape {
             if !(v.re.is_finite() && v.im.is_finite()) {
                 return invalid(format!("polygon vertex {i} must be finite, got ({}, {})", v.re, v.im));
             }
+            if v.re.abs().max(v.im.abs()) > crate::hermite::MAX_COORD {
+                return invalid(format!(
+                    "polygon vertex {i} = ({:e}, {:e}) is beyond the supported magnitude {:e}",
+                    v.re,
+                    v.im,
+                    crate::hermite::MAX_COORD
+                ));
+            }
         }
         let aabb = Aabb::of_points(&vertices);
         let scale = (aabb.max - aabb.min).norm();
@@ -159,15 +167,17 @@ impl PolygonShape {
     /// Distance from a point to the boundary (parry2d polyline projection).
     pub fn boundary_distance(&self, p: C) -> f64 {
         let big = p.re.abs().max(p.im.abs()).max(self.aabb.min.norm()).max(self.aabb.max.norm());
-        if !(big > HUGE) {
+        let size = (self.aabb.max - self.aabb.min).norm();
+        if !(big > HUGE) && size >= TINY {
             return self.boundary.distance_to_local_point(&Point::new(p.re, p.im), false);
         }
-        // Squared norms would overflow (parry squares them): edge by edge in
-        // a frame scaled by a power of two (exact) that brings the largest
-        // coordinate under 2^501, scaled back. The polygon may shrink to tiny
-        // (even subnormal) sizes there; the distance is then dominated by the
-        // point's, to full relative precision.
-        let e = big.log2().ceil().min(1023.0) as i32 - 500;
+        // Squared norms would overflow (parry squares them), or the polygon is
+        // below parry's absolute tolerances: edge by edge in a frame scaled
+        // by a power of two (exact), scaled back. Far points: the largest
+        // coordinate brought under 2^501 (the polygon may shrink to tiny
+        // sizes; the distance is then dominated by the point's). Tiny
+        // polygons: brought to about unit size.
+        let e = if big > HUGE { big.log2().ceil().min(1023.0) as i32 - 500 } else { size.log2().floor().max(-1000.0) as i32 };
         let s = (2.0f64).powi(-e);
         let q = p * s;
         let d = self.edges().map(|(a, b)| point_segment(q, a * s, b * s).0).fold(f64::INFINITY, f64::min);
@@ -187,6 +197,9 @@ impl PolygonShape {
 /// Coordinates above this (2^500) are handled in a scaled frame: their
 /// squares would overflow.
 const HUGE: f64 = 3.273390607896142e150;
+/// Polygons smaller than this (2^-30 m, about 1e-9) are measured edge by
+/// edge in a scaled frame: parry's tolerances are absolute.
+const TINY: f64 = 9.313225746154785e-10;
 
 /// An obstacle: a base shape and an inflation radius (m, >= 0).
 #[derive(Debug, Clone)]
@@ -202,6 +215,9 @@ impl Shape {
         }
         if !(radius.is_finite() && radius > 0.0) {
             return invalid(format!("circle radius must be finite and > 0, got {radius}"));
+        }
+        if center.re.abs().max(center.im.abs()).max(radius) > crate::hermite::MAX_COORD {
+            return invalid(format!("circle beyond the supported magnitude {:e}", crate::hermite::MAX_COORD));
         }
         Ok(Shape::Circle { center, radius })
     }
@@ -245,8 +261,12 @@ impl Shape {
         }
     }
 
-    /// Distance from a point to the (inflated) shape, 0 inside.
+    /// Distance from a point to the (inflated) shape, 0 inside; NaN for a
+    /// non-finite point.
     pub fn distance_to_point(&self, p: C) -> f64 {
+        if !(p.re.is_finite() && p.im.is_finite()) {
+            return f64::NAN;
+        }
         match self {
             Shape::Circle { center, radius } => ((p - center).norm() - radius).max(0.0),
             Shape::Polygon { polygon, rounding } => (polygon.distance_to_point(p) - rounding).max(0.0),

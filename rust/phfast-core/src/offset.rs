@@ -11,6 +11,10 @@ use crate::poly::power_to_bernstein;
 use crate::quintic::PlanarPH;
 use crate::C;
 
+/// The least ratio of the curve's slowest to fastest parametric speed
+/// whose offset phfast builds.
+pub const MIN_OFFSET_REGULARITY: f64 = 1e-6;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct RationalOffset {
     pub distance: f64,
@@ -27,6 +31,16 @@ impl RationalOffset {
         }
         if !curve.is_regular() {
             return invalid("the offset of a curve through a stationary point is undefined");
+        }
+        // Near a stationary point the rational form divides by the tiny
+        // squared speed: refused below MIN_OFFSET_REGULARITY (min speed /
+        // max speed), where it would lose more than ~1e-10 relative.
+        let reg = curve.regularity();
+        if reg * reg < MIN_OFFSET_REGULARITY {
+            return invalid(format!(
+                "the curve nearly stops (min speed / max speed = {:e} < {MIN_OFFSET_REGULARITY:e}): its offset is ill-conditioned",
+                reg * reg
+            ));
         }
         let r = curve.power_coefficients();
         let sigma = curve.derived().d;

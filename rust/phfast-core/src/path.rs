@@ -163,7 +163,9 @@ impl Path {
             let t0 = if i == a.segment { a.t } else { 0.0 };
             let t1 = if i == b.segment { b.t } else { 1.0 };
             if t1 > t0 {
-                segs.push(self.segments[i].sub_curve(t0, t1));
+                let piece = self.segments[i].sub_curve(t0, t1);
+                piece.check_representable("s1 - s0")?;
+                segs.push(piece);
             }
         }
         Path::new(segs)

@@ -50,6 +50,20 @@ pub struct Derived {
     pub d: [f64; 5],
 }
 
+/// The largest curve phfast accepts, as `max |w_k|^2` (m): 100 x
+/// [`crate::hermite::MAX_COORD`], so that every curve between supported
+/// coordinates fits, while the powers of |w| in the curvature and energy
+/// formulas stay far from overflow.
+pub const MAX_CURVE_SIZE: f64 = 1e102;
+
+/// Subnormal components carry no information at the curve sizes phfast
+/// accepts (|w|^2 >= MIN_CHORD) but break normalisations and root solves:
+/// they are read as 0.
+fn flush_subnormals(w: [C; 3]) -> [C; 3] {
+    let flush = |x: f64| if x.abs() < f64::MIN_POSITIVE { 0.0 } else { x };
+    w.map(|z| C::new(flush(z.re), flush(z.im)))
+}
+
 /// The smallest curve size, relative to its position, that phfast accepts
 /// (2^-40): below it, fewer than about four significant digits of the
 /// curve's shape would survive being added to its start point.
@@ -65,6 +79,15 @@ impl PlanarPH {
             check_finite(|| format!("w{k}.real"), wk.re)?;
             check_finite(|| format!("w{k}.imag"), wk.im)?;
         }
+        if p0.re.abs().max(p0.im.abs()) > crate::hermite::MAX_COORD {
+            return invalid(format!(
+                "p0 = ({:e}, {:e}) is beyond the supported magnitude {:e}",
+                p0.re,
+                p0.im,
+                crate::hermite::MAX_COORD
+            ));
+        }
+        let w = flush_subnormals(w);
         if w.iter().all(|z| z.norm_sqr() == 0.0) {
             return invalid("w must not be identically zero (the curve would be a point)");
         }
@@ -91,6 +114,12 @@ impl PlanarPH {
             extent = extent.max(offset.re.abs().max(offset.im.abs()));
         }
         let size = w0.norm().max(w1.norm()).max(w2.norm());
+        if size * size > MAX_CURVE_SIZE {
+            return invalid(format!(
+                "{what}: the curve is larger than the supported {MAX_CURVE_SIZE:e} m (|w|^2 = {:e})",
+                size * size
+            ));
+        }
         if !(size * size >= crate::hermite::MIN_CHORD) {
             return invalid(format!(
                 "{what}: the curve is smaller than the supported {:e} m (|w|^2 = {:e})",
@@ -206,20 +235,29 @@ impl PlanarPH {
     /// Unit tangent at `t`; at a stationary point (w = 0) the limit direction
     /// `w'^2 / |w'|^2` is used.
     pub fn tangent(&self, t: f64) -> C {
+        // (w / |w|)^2: normalised before squaring, so that neither tiny nor
+        // huge generators under- or overflow.
+        let unit_square = |z: C| {
+            let m = z.norm();
+            let u = z / m;
+            u * u
+        };
+        // A generator value this small (or subnormal) has lost its direction
+        // to underflow: the tangent is then the limit along w's derivative,
+        // as at a zero of w.
+        const LOST: f64 = 1e-290;
         let w = self.w_at(t);
-        let h = w * w;
-        let m = h.norm_sqr().sqrt();
-        if m > 0.0 {
-            h / m
+        if w.norm() >= LOST {
+            return unit_square(w);
+        }
+        let da = self.derived().a;
+        let dw = da[1] + da[2] * (2.0 * t);
+        if dw.norm() >= LOST {
+            unit_square(dw)
+        } else if da[2].norm() >= LOST {
+            unit_square(da[2])
         } else {
-            let da = self.derived().a;
-            let dw = da[1] + da[2] * (2.0 * t);
-            let g = dw * dw;
-            if g.norm() > 0.0 {
-                g / g.norm()
-            } else {
-                C::new(1.0, 0.0)
-            }
+            C::new(1.0, 0.0)
         }
     }
 
@@ -356,6 +394,13 @@ impl PlanarPH {
         } else if a1.norm_sqr() > 0.0 {
             probe(-a0 / a1);
         }
+        // Also where the squared speed |w|^2 is stationary: the complex
+        // roots above lose precision when w (nearly) vanishes, these do not.
+        let d = self.derived().d;
+        let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
+        for &t in poly::roots_in(&dd, 0.0, 1.0).as_slice() {
+            probe(C::new(t, 0.0));
+        }
         (m2 / scale2).sqrt()
     }
 
@@ -405,7 +450,7 @@ impl PlanarPH {
         let [w0, w1, w2] = self.w;
         let blossom = |a: f64, b: f64| w0 * ((1.0 - a) * (1.0 - b)) + w1 * ((1.0 - a) * b + a * (1.0 - b)) + w2 * (a * b);
         let k = (t1 - t0).sqrt();
-        PlanarPH { p0: self.point(t0), w: [blossom(t0, t0) * k, blossom(t0, t1) * k, blossom(t1, t1) * k] }
+        PlanarPH { p0: self.point(t0), w: flush_subnormals([blossom(t0, t0) * k, blossom(t0, t1) * k, blossom(t1, t1) * k]) }
     }
 
     /// The same curve traversed backwards: `r(1 - t)`.

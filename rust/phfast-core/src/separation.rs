@@ -53,6 +53,11 @@ pub struct TimedSeparation {
     pub certified: bool,
 }
 
+/// The speeds the timed searches accept (m/s): beyond them the flight
+/// times (length / speed) leave the range where the time bounds are sharp.
+pub const MIN_SPEED: f64 = 1e-6;
+pub const MAX_SPEED: f64 = 1e6;
+
 /// A vehicle flying a path at constant speed: it is at arc length
 /// `s0 + speed * tau` at time `tau` (clamped to the path's end).
 #[derive(Debug, Clone, Copy)]
@@ -78,8 +83,11 @@ impl Flight<'_> {
         ((self.path.length() - self.s0) / self.speed).max(0.0)
     }
     fn check(&self, name: &str) -> PhResult<()> {
-        if !(self.speed.is_finite() && self.speed > 0.0) {
-            return invalid(format!("{name} speed must be finite and > 0, got {}", self.speed));
+        if !(self.speed.is_finite() && (MIN_SPEED..=MAX_SPEED).contains(&self.speed)) {
+            return invalid(format!(
+                "{name} speed must lie in [{MIN_SPEED:e}, {MAX_SPEED:e}] m/s, got {}",
+                self.speed
+            ));
         }
         if !(self.s0.is_finite() && self.s0 >= 0.0 && self.s0 <= self.path.length()) {
             return invalid(format!("{name} start arc length must lie in [0, {}], got {}", self.path.length(), self.s0));

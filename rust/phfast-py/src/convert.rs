@@ -199,7 +199,10 @@ pub fn select(obj: &Bound<'_, PyAny>) -> PyResult<phfast_core::Select> {
         && !obj.is_instance_of::<PyString>()
         && obj.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()).map(|k| k == "i" || k == "u").unwrap_or(false);
     if (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) || is_numpy_int {
-        let b: i64 = obj.call_method0("__index__")?.extract()?;
+        let b: i64 = obj
+            .call_method0("__index__")?
+            .extract()
+            .map_err(|_| invalid_input(format!("select as a branch index must be 0..3, got {}", describe(obj))))?;
         if !(0..=3).contains(&b) {
             return Err(invalid_input(format!("select as a branch index must be 0..3, got {b}")));
         }

@@ -132,6 +132,8 @@ pub fn timed_separation(
     let tol = convert::opt_positive(tol, "tol")?;
     let (pa, pb) = (path::extract(a, "a")?, path::extract(b, "b")?);
     let tol = tolerance(tol, path_scale(&pa).max(path_scale(&pb)), "tol")?;
+    check_flight(speed_a, s0_a, &pa, "speed_a", "s0_a")?;
+    check_flight(speed_b, s0_b, &pb, "speed_b", "s0_b")?;
     let fa = Flight { path: &pa, s0: s0_a, speed: speed_a };
     let fb = Flight { path: &pb, s0: s0_b, speed: speed_b };
     py.detach(|| core(|| separation::timed_separation(fa, fb, tol, MAX_NODES))).map(PyTimedSeparation::from)
@@ -167,6 +169,9 @@ pub fn separation_matrix<'py>(
     let v: Vec<f64> = v.as_array().iter().copied().collect();
     if v.len() != ps.len() {
         return Err(invalid_input(format!("{} speeds for {} paths", v.len(), ps.len())));
+    }
+    for (i, (&speed, p)) in v.iter().zip(&ps).enumerate() {
+        check_flight(speed, 0.0, p, &format!("speeds[{i}]"), "s0")?;
     }
     let n = ps.len();
     let scale = ps.iter().map(path_scale).fold(1.0, f64::max);
@@ -247,6 +252,7 @@ pub fn moving_clearance(
         None => 1e-6 * path_scale(&p).max(s.scale()),
         Some(t) => tolerance(Some(t), 1.0, "tol")?,
     };
+    check_flight(speed, s0, &p, "speed", "s0")?;
     let fl = Flight { path: &p, s0, speed };
     py.detach(|| core(|| separation::moving_clearance(fl, &s, &traj, tol, MAX_NODES))).map(PyMovingClearance::from)
 }
@@ -284,3 +290,17 @@ pub fn offset_of(curve: &PlanarPH, d: f64) -> PyResult<PyOffset> {
     core(|| RationalOffset::new(curve, d)).map(PyOffset)
 }
 
+/// The core's flight rules (speed within [`separation::MIN_SPEED`,
+/// `MAX_SPEED`] m/s, start arc length on the path), checked here so that
+/// the message names the caller's arguments.
+fn check_flight(speed: f64, s0: f64, path: &Path, speed_name: &str, s0_name: &str) -> PyResult<()> {
+    use separation::{MAX_SPEED, MIN_SPEED};
+    if !(speed.is_finite() && (MIN_SPEED..=MAX_SPEED).contains(&speed)) {
+        return Err(invalid_input(format!("{speed_name} must lie in [{MIN_SPEED:e}, {MAX_SPEED:e}] m/s, got {speed}")));
+    }
+    let len = path.length();
+    if !(s0.is_finite() && s0 >= 0.0 && s0 <= len) {
+        return Err(invalid_input(format!("{s0_name} must lie in [0, {len}] m (the path's length), got {s0}")));
+    }
+    Ok(())
+}

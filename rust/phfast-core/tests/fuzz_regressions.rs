@@ -1,0 +1,164 @@
+//! Every crash the fuzz targets (fuzz/) found, as a named test: each input is
+//! the minimal reproduction from the fuzz run, and the assertion is the
+//! invariant it violated (or the refusal that now replaces a wrong answer).
+
+use phfast_core::batch;
+use phfast_core::clearance::{clearance, first_contact};
+use phfast_core::geometry::Shape;
+use phfast_core::hermite::{from_poses, Pose, Select};
+use phfast_core::offset::RationalOffset;
+use phfast_core::path::Path;
+use phfast_core::quintic::{PlanarPH, SINGULAR_RATIO};
+use phfast_core::separation::{self, Flight};
+use phfast_core::C;
+
+fn c(re: f64, im: f64) -> C {
+    C::new(re, im)
+}
+
+fn curve(p0: C, w: [C; 3]) -> PlanarPH {
+    PlanarPH::new(p0, w).unwrap()
+}
+
+#[test]
+fn tangent_of_a_large_generator_is_a_unit_vector() {
+    // |w| > ~1.2e77 used to give tangent 0 (|w^2|^2 overflowed).
+    let q = curve(c(0.0, 0.0), [c(0.0, 1e50), c(0.0, 0.0), c(0.0, 0.0)]);
+    for t in [0.0, 0.3, 1.0] {
+        let u = q.tangent(t);
+        assert!((u.norm() - 1.0).abs() < 1e-12, "tangent({t}) = {u}");
+    }
+}
+
+#[test]
+fn tangent_where_the_generator_underflows_is_a_unit_vector() {
+    // w0 = 0: w(5e-324) is subnormal and lost its direction.
+    let q = curve(c(-1.0, -std::f64::consts::PI), [c(0.0, 0.0), c(std::f64::consts::TAU, 17.0), c(1e-100, 98.25)]);
+    let u = q.tangent(5e-324);
+    assert!((u.norm() - 1.0).abs() < 1e-12, "{u}");
+    let a1 = c(std::f64::consts::TAU, 17.0);
+    let want = (a1 / a1.norm()) * (a1 / a1.norm());
+    assert!((u - want).norm() < 1e-12, "{u} vs {want}");
+}
+
+#[test]
+fn generators_too_large_for_the_metrics_are_refused() {
+    // length inf, arc_length NaN and a NaN second derivative at |w| = 1e154.
+    assert!(PlanarPH::new(c(0.0, 0.0), [c(0.0, 1e154), c(0.0, 0.0), c(0.0, 1e154)]).is_err());
+    assert!(PlanarPH::new(c(0.0, 0.0), [c(1.0, 0.0), c(1.0, 0.0), c(1e154, 0.0)]).is_err());
+    // Curves at ~1e300 (clearance reported 1e300 where it was 7.4e298).
+    assert!(PlanarPH::new(c(1e300, 0.0), [c(1.0, 0.0), c(0.0, 0.0), c(1.0, 0.0)]).is_err());
+}
+
+#[test]
+fn a_sub_path_too_short_to_represent_is_refused() {
+    let p = Path::new(vec![curve(c(0.0, 0.0), [c(1.0, 0.0), c(1.0, 1.0), c(1.0, 0.0)])]).unwrap();
+    assert!(p.sub_path(0.0, 1e-320).is_err());
+    let piece = p.sub_path(0.0, 1e-3).unwrap();
+    assert!(piece.max_curvature().0.is_finite());
+}
+
+#[test]
+fn a_cusp_hidden_by_a_subnormal_component_is_found() {
+    // w(0.5) = 0 up to a subnormal: regularity used to report 1.0.
+    let q = curve(c(0.0, 0.0), [c(5e-324, -1.0), c(-0.0, 1.0), c(-0.0, -1.0)]);
+    assert!(q.regularity() <= SINGULAR_RATIO, "{}", q.regularity());
+    assert!(!q.is_regular());
+    let q = curve(c(1.5707963267948966, 1.9375), [c(2.2250738585072014e-308, -1.0), c(0.0, 1.0), c(0.0, -1.0)]);
+    assert!(!q.is_regular());
+}
+
+#[test]
+fn shapes_beyond_the_supported_magnitude_are_refused() {
+    // min_clearance returned None for a circle at 1e155 (box squares overflowed).
+    assert!(Shape::circle(c(1e155, 0.0), 1.0).is_err());
+    let q = from_poses(&Pose::new(0.0, 0.0, 0.0).unwrap(), &Pose::new(1.0, 0.0, 0.0).unwrap(), None, None, Select::Rotation).unwrap();
+    let far = Shape::circle(c(1e99, 0.0), 1.0).unwrap();
+    let got = batch::min_clearance(&[q], &[far.clone()], None);
+    let (_, cl) = got[0].expect("one shape: always a result");
+    assert!((cl.distance - clearance(&q, &far).distance).abs() <= 1e-15 * 1e99);
+}
+
+#[test]
+fn first_contact_finds_the_crossing_the_reach_roots_miss() {
+    // 171 km from the origin, fast near its end: clearance said "intersects",
+    // first_contact said None.
+    let q = curve(c(0.0, 171052.0), [c(413.6, 0.0), c(417.8, -506.6), c(108.7, -399.0)]);
+    let disk = Shape::circle(q.point(0.9999), 1.0).unwrap();
+    assert!(clearance(&q, &disk).intersects);
+    let (t, p) = first_contact(&q, &disk, 0.0).expect("a contact");
+    // Within first_contact's tolerance: 1e-9 of the scene's extent (the
+    // curve spans about 2.1e5 m).
+    assert!(disk.distance_to_point(p) <= 1e-9 * 3e5, "{}", disk.distance_to_point(p));
+    assert!(t < 0.9999);
+    // And no earlier sample is inside.
+    for i in 0..2000 {
+        let s = t * i as f64 / 2000.0;
+        assert!(disk.distance_to_point(q.point(s)) > 0.0, "inside at {s} before {t}");
+    }
+}
+
+#[test]
+fn first_contact_tolerance_is_relative_to_the_scene() {
+    // A 1e-20 m scene: an absolute 1e-9 tolerance accepted a contact 2e-27 away.
+    let q = curve(c(1e-20, 0.0), [c(1e-10, 5e-31), c(-1.9764235376052367e-31, 3.1622776601683795e-10), c(-1e-10, -0.0)]);
+    let dot = Shape::circle(c(1e-300, 1e-300), 1e-300).unwrap();
+    if let Some((_, p)) = first_contact(&q, &dot, 0.0) {
+        assert!(dot.distance_to_point(p) <= 1e-8 * 1e-20, "{}", dot.distance_to_point(p));
+    }
+}
+
+#[test]
+fn distance_to_a_non_finite_point_is_nan_not_a_panic() {
+    let r = Shape::rectangle(c(0.0, 0.0), 1.0, 1.0, 0.0).unwrap();
+    assert!(r.distance_to_point(c(f64::NAN, 0.0)).is_nan());
+    assert!(r.distance_to_point(c(f64::INFINITY, 0.0)).is_nan());
+}
+
+#[test]
+fn tiny_polygons_have_exact_distances() {
+    // parry's absolute tolerances made this 0.
+    let r = Shape::rectangle(c(1e-100, 1e-100), 1e-100, 1e-100, 0.0).unwrap();
+    let d = r.distance_to_point(c(1e-90, 0.0));
+    let want = ((1e-90f64 - 1.5e-100).powi(2) + (0.5e-100f64).powi(2)).sqrt();
+    assert!((d - want).abs() <= 1e-12 * want, "{d} vs {want}");
+}
+
+#[test]
+fn speeds_outside_the_supported_range_are_refused() {
+    // Speeds of 1e-310 gave false certificates (7.07 certified, true 0).
+    let a = Path::new(vec![from_poses(&Pose::new(0.0, 0.0, 0.0).unwrap(), &Pose::new(10.0, 0.0, 0.0).unwrap(), None, None, Select::Rotation).unwrap()]).unwrap();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let b = Path::new(vec![from_poses(&Pose::new(5.0, -5.0, half_pi).unwrap(), &Pose::new(5.0, 5.0, half_pi).unwrap(), None, None, Select::Rotation).unwrap()]).unwrap();
+    for speed in [1e-310, 1e-7, 1e7] {
+        let fa = Flight { path: &a, s0: 0.0, speed };
+        let fb = Flight { path: &b, s0: 0.0, speed };
+        assert!(separation::timed_separation(fa, fb, 1e-6, 100_000).is_err(), "speed {speed}");
+    }
+    let fa = Flight { path: &a, s0: 0.0, speed: 1.0 };
+    let fb = Flight { path: &b, s0: 0.0, speed: 1.0 };
+    let s = separation::timed_separation(fa, fb, 1e-9, 100_000).unwrap();
+    assert!(s.certified && s.distance < 1e-6, "{s:?}");
+}
+
+#[test]
+fn the_offset_of_a_nearly_stopping_curve_is_refused() {
+    // point(1) was 0.5389 where the curve point is 0.53333.
+    let q = curve(c(0.0, 0.0), [c(1.0, 0.0), c(1.0, 0.0), c(1e-7, 0.0)]);
+    assert!(RationalOffset::new(&q, 0.0).is_err());
+    let ok = curve(c(0.0, 0.0), [c(1.0, 0.0), c(1.0, 0.0), c(1e-2, 0.0)]);
+    let off = RationalOffset::new(&ok, 0.5).unwrap();
+    let want = ok.point(1.0) + ok.normal(1.0) * 0.5;
+    assert!((off.point(1.0) - want).norm() < 1e-9, "{} vs {want}", off.point(1.0));
+}
+
+#[test]
+fn a_tiny_tangent_magnitude_keeps_its_direction() {
+    // k0 ~ 1e-160: |d0|^2 underflowed in the complex square root, the start
+    // tangent came out 3.9e-6 rad off.
+    let s = Pose::new(-1.0, 65.75, std::f64::consts::FRAC_PI_2).unwrap();
+    let g = Pose::new(3.0, 60.0, 1.0).unwrap();
+    let q = from_poses(&s, &g, Some(2.4e-160), None, Select::Rotation).unwrap();
+    let u = q.tangent(0.0);
+    assert!((u - c(0.0, 1.0)).norm() < 1e-12, "{u}");
+}
