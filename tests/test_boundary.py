@@ -307,3 +307,11 @@ def test_speeds_outside_the_supported_range_are_refused_naming_the_argument(spee
         _core.timed_separation(a, speed, b, 1.0)
     with pytest.raises(ValueError, match=r"^speeds\[1\] must lie in"):
         _core.separation_matrix([a, b], [1.0, speed])
+
+
+def test_a_message_about_a_long_non_ascii_value_does_not_panic():
+    """The value shown in a message was cut at byte 60, inside a character:
+    a panic (found by the atheris target)."""
+    value = ("\U000e6e60\U0010ddff\U00103c2a\U0010b1b1\U0010b1b1\u2ab1", "\ufbd9\u3c2a\ub1b1\ub10e\ub1b1")
+    with pytest.raises(TypeError, match="must be a real number"):
+        Pose.from_degrees(value, None, None)

@@ -15,7 +15,8 @@ use crate::pose::PyPose;
 fn describe(obj: &Bound<'_, PyAny>) -> String {
     let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
     let r = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
-    let r = if r.len() > 60 { format!("{}...", &r[..60]) } else { r };
+    // At most 60 characters (not bytes: a byte cut may split a character).
+    let r = if r.chars().count() > 60 { format!("{}...", r.chars().take(60).collect::<String>()) } else { r };
     format!("{ty} {r}")
 }
 
