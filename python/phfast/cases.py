@@ -91,7 +91,7 @@ def _normalise(a: float) -> float:
 
 def quadrant(heading: float) -> int:
     """Quadrant 1-4 of a heading (radians), half-open bins starting at 0."""
-    h = _normalise(float(heading))
+    h = _normalise(args.real(heading, "heading"))
     return min(int(h // (math.pi / 2)) + 1, 4)
 
 
@@ -113,9 +113,13 @@ class CaseInfo:
         return f"case {self.letter}{inv} (Q{self.start_quadrant} -> Q{self.goal_quadrant}, {verdict}, {self.mode} frame)"
 
 
-def frame_rotation(start: Pose, goal: Pose, mode: Mode = "paper") -> float:
+def frame_rotation(start: Pose | Sequence[float], goal: Pose | Sequence[float], mode: Mode = "paper") -> float:
     """The angle (radians) added to headings before they are binned: 0 in
     the paper's frame; ``pi/2 - phi`` in the chord frame."""
+    start, goal = args.as_pose(start, "start"), args.as_pose(goal, "goal")
+    args.check_choice(mode, "mode", ("paper", "chord"))
+    if mode == "chord":
+        _chord_frame_defined(start, goal)
     if mode == "paper":
         return 0.0
     if mode == "chord":
@@ -124,24 +128,32 @@ def frame_rotation(start: Pose, goal: Pose, mode: Mode = "paper") -> float:
     raise InvalidInputError(f"mode must be 'paper' or 'chord', got {mode!r}")
 
 
+def _chord_frame_defined(start: Pose, goal: Pose) -> None:
+    if start.distance_to(goal) == 0.0:
+        raise InvalidInputError(f"start and goal positions coincide: the chord frame is undefined ({start.position})")
+
+
 def classify(start: Pose | Sequence[float], goal: Pose | Sequence[float], mode: Mode = "paper") -> CaseInfo:
     """The paper's case of the pose pair ``start`` -> ``goal`` (each a
     ``Pose`` or ``(x, y, heading)``, radians) in the frame ``mode``."""
     start, goal = args.as_pose(start, "start"), args.as_pose(goal, "goal")
     args.check_choice(mode, "mode", ("paper", "chord"))
-    if mode == "chord" and start.distance_to(goal) == 0.0:
-        raise InvalidInputError(f"start and goal positions coincide: the chord frame is undefined ({start.position})")
+    if mode == "chord":
+        _chord_frame_defined(start, goal)
     rot = frame_rotation(start, goal, mode)
     qs, qf = quadrant(start.heading + rot), quadrant(goal.heading + rot)
     letter = _PAIR_TO_CASE[(min(qs, qf), max(qs, qf))]
     return CaseInfo(letter, qs > qf, letter in SAFE_CASES, qs, qf, mode)
 
 
-def intermediate_heading(start: Pose, goal: Pose, mode: Mode = "paper", case: CaseInfo | None = None) -> float | None:
+def intermediate_heading(start: Pose | Sequence[float], goal: Pose | Sequence[float], mode: Mode = "paper", case: CaseInfo | None = None) -> float | None:
     """Heading (radians, world frame, in [0, 2pi)) of the intermediate pose
     by section 4.2, or None for a safe case. The rule adds +-pi/2 to the
     start heading, which is the same in every frame. ``case``: the pair's
     case if already classified (in ``mode``), so it is not derived again."""
+    start, goal = args.as_pose(start, "start"), args.as_pose(goal, "goal")
+    if case is not None and not isinstance(case, CaseInfo):
+        raise TypeError(f"case must be a CaseInfo or None, got {args.describe(case)}")
     info = case if case is not None and case.mode == mode else classify(start, goal, mode)
     if info.safe:
         return None

@@ -22,14 +22,19 @@ import inspect
 import json
 import math
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+import numpy as np
+
 from . import __version__
+from .args import MAX_PAIRS, MAX_WORKERS, check_count, describe, is_real
 from .errors import InvalidInputError
 
 __all__ = ["main", "ProgressBar", "heading_grid"]
@@ -37,8 +42,9 @@ __all__ = ["main", "ProgressBar", "heading_grid"]
 PLOT_HINT = 'pip install "phfast[plot]"'
 
 
-class UsageError(Exception):
-    """A bad argument found after parsing (exit code 2)."""
+class UsageError(InvalidInputError):
+    """A bad argument found after parsing (exit code 2); an
+    ``InvalidInputError`` (a ``ValueError``) for the Python API."""
 
 
 # ----------------------------------------------------------------------------
@@ -55,9 +61,13 @@ class ProgressBar:
     starts a new bar (``run_paper`` runs two sweeps through one callback)."""
 
     def __init__(self, label: str = "", stream: TextIO | None = None, width: int = 30) -> None:
+        if not isinstance(label, str):
+            raise TypeError(f"label must be a string, got {describe(label)}")
+        if stream is not None and not callable(getattr(stream, "write", None)):
+            raise TypeError(f"stream must be a text stream (with write) or None, got {describe(stream)}")
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
-        self.width = width
+        self.width = int(check_count(width, "width", 1, maximum=1000) or 1)
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self._reset()
 
@@ -71,6 +81,8 @@ class ProgressBar:
         self._last_len = 0
 
     def __call__(self, done: int, total: int) -> None:
+        done = int(check_count(done, "done", 0) or 0)
+        total = int(check_count(total, "total", 0) or 0)
         if total != self.total or done < self.done:
             self.close()
             self._reset()
@@ -184,7 +196,16 @@ def _fmt(v: float, unit: str = "", digits: int = 6) -> str:
 
 def heading_grid(lo: float, hi: float, step: float) -> list[float]:
     """Headings (degrees) from ``lo`` to ``hi`` by ``step``, ``hi`` included
-    unless the range spans a full turn (then ``lo + 360`` would repeat ``lo``)."""
+    unless the range spans a full turn (then ``lo + 360`` would repeat ``lo``).
+    At most :data:`phfast.args.MAX_PAIRS` headings (checked before the list
+    is built)."""
+    for name, val in (("lo", lo), ("hi", hi), ("step", step)):
+        if isinstance(val, (bool, np.bool_)) or not is_real(val):
+            raise TypeError(f"heading range and step must be real numbers, got {name} = {describe(val)}")
+    try:
+        lo, hi, step = float(lo), float(hi), float(step)
+    except OverflowError:  # an int beyond float64
+        raise UsageError(f"heading range and step must be finite, got {lo} {hi} step {step}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and math.isfinite(step)):
         raise UsageError(f"heading range and step must be finite, got {lo} {hi} step {step}")
     if step <= 0:
@@ -193,11 +214,20 @@ def heading_grid(lo: float, hi: float, step: float) -> list[float]:
         raise UsageError(f"a heading range must be A <= B, got {lo:g} {hi:g}")
     full = hi - lo >= 360.0 - 1e-9
     end = lo + 360.0 if full else hi
+    count = (end - lo) / step + 1  # a float: an enormous count is refused, not floored
+    if not count <= MAX_PAIRS:
+        raise UsageError(f"--step {step:g} gives {count:.4g} headings from {lo:g} to {hi:g} degrees, more than the "
+                         f"limit {MAX_PAIRS:,}: use a larger step")
     n = int(math.floor((end - lo) / step + 1e-9))
     vals = [lo + k * step for k in range(n + 1)]
     if full:
         vals = [v for v in vals if v < lo + 360.0 - 1e-9]
     return vals
+
+
+def _check_workers(n: int) -> None:
+    if not 1 <= n <= MAX_WORKERS:
+        raise UsageError(f"--workers must be in [1, {MAX_WORKERS}], got {n}")
 
 
 def _scenario(path: str):
@@ -226,8 +256,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
         bar.clear()
         print(msg, flush=True)
 
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    _check_workers(args.workers)
     t0 = time.perf_counter()
     res = run_paper(out, quick=args.quick, progress=bar, log=log, workers=args.workers)
     bar.close()
@@ -279,9 +308,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plotting, why = _plotting()
         if plotting is None:
             raise UsageError(f"--plot: {why}")
+        try:  # a file matplotlib cannot write: refused before planning
+            plotting.figure_format(args.plot, "--plot")
+        except InvalidInputError as e:
+            raise UsageError(str(e)) from None
     requested = args.method or sc.method
     t0 = time.perf_counter()
-    r = sc.plan(requested)
+    try:
+        r = sc.plan(requested)
+    except InvalidInputError as e:  # named by the scenario file (the loader lets nothing through; a safety net)
+        raise UsageError(f"{args.scenario}: {e}") from None
     dt = time.perf_counter() - t0
     print(_summary_text(sc, args.scenario, requested, r, dt))
     if args.json:
@@ -311,11 +347,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .experiments import SWEEP_METHODS, markdown_table, sweep, write_csv
 
-    sc = _scenario(args.scenario)
+    _check_workers(args.workers)
     sdeg = heading_grid(args.start_range[0], args.start_range[1], args.step)
     gdeg = heading_grid(args.goal_range[0], args.goal_range[1], args.step)
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    if len(sdeg) * len(gdeg) > MAX_PAIRS:
+        raise UsageError(f"--step {args.step:g} gives {len(sdeg)} x {len(gdeg)} = {len(sdeg) * len(gdeg):,} heading "
+                         f"pairs, more than the limit {MAX_PAIRS:,}: use a larger step or narrower ranges")
+    sc = _scenario(args.scenario)
     # The scenario's planner options go to the methods that take them.
     methods = {k: dict(v) for k, v in SWEEP_METHODS.items()}
     for label, m in methods.items():
@@ -388,6 +426,7 @@ def cmd_swarm(args: argparse.Namespace) -> int:
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise UsageError(f"--dt must be a finite number of seconds > 0, got {args.dt:g}")
     from .swarm import plan_swarm, simulate
+    from .swarm.simulate import sample_step
     from .swarm_io import load_swarm
 
     sc = load_swarm(args.scenario)
@@ -395,7 +434,10 @@ def cmd_swarm(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     json_path = out / "swarm.json"
     t0 = time.perf_counter()
-    plan = plan_swarm(sc)
+    try:
+        plan = plan_swarm(sc)
+    except InvalidInputError as bad:  # named by the scenario file (the loader lets nothing through; a safety net)
+        raise UsageError(f"{args.scenario}: {bad}") from None
     t_plan = time.perf_counter() - t0
     print(f"swarm {sc.name}: {sc.n} UAVs, {len(sc.obstacles)} known / {len(sc.popups)} pop-up / "
           f"{len(sc.moving)} moving obstacles, arrival {sc.arrival!r}")
@@ -410,6 +452,10 @@ def cmd_swarm(args: argparse.Namespace) -> int:
     for r in plan.repairs:
         print(f"  repair    {r}")
     if plan.feasible:
+        try:  # the sample count is known now: refused before anything is allocated
+            sample_step(args.dt, plan.arrival_time, sc.n)
+        except InvalidInputError as bad_dt:
+            raise UsageError(f"--{bad_dt}") from None
         bar = None if args.quiet else ProgressBar("flight")
         t0 = time.perf_counter()
         tl = simulate(plan, dt=args.dt, progress=bar)
@@ -518,8 +564,84 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _quiet_stdout() -> None:
+    """stdout to /dev/null: the reader has gone (a broken pipe), and the
+    interpreter's final flush must not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+class _SigintSeen:
+    """Records a Ctrl-C (SIGINT) while the command runs, and raises
+    KeyboardInterrupt as Python's own handler does. A KeyboardInterrupt
+    can be lost on its way up (a library that turns every error raised
+    while it converts an argument into a TypeError): the record still makes
+    the command end as interrupted (130), never with a wrong message or a
+    result computed after the interrupt. Installed only over Python's
+    default handler, in the main thread."""
+
+    def __init__(self) -> None:
+        self.seen = False
+        self._previous: Any = None
+
+    def __enter__(self) -> _SigintSeen:
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def _handler(self, signum: int, frame: Any) -> None:
+        self.seen = True
+        raise KeyboardInterrupt
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Runs the command line; returns the exit code."""
+    """Runs the command line; returns the exit code: 0 success, 2 bad
+    arguments or input, 1 an unexpected error, 130 interrupted (Ctrl-C, a
+    short message and no traceback). A closed output pipe (``phfast ... |
+    head``) ends the command quietly with 0."""
+    with _SigintSeen() as sigint:
+        try:
+            code = _main(argv, sigint)
+        except KeyboardInterrupt:  # also outside a command (parsing, imports)
+            code = 130
+        except BrokenPipeError:
+            _quiet_stdout()
+            return 0
+        if code != 130 and sigint.seen:  # an interrupt that was lost on its way up
+            code = 130
+        if code == 130:
+            _interrupted()
+        return code
+
+
+def _during_interrupt(e: BaseException) -> bool:
+    """Whether ``e`` was raised while a KeyboardInterrupt was handled."""
+    seen: set[int] = set()
+    cur: BaseException | None = e
+    while cur is not None and id(cur) not in seen:
+        if isinstance(cur, KeyboardInterrupt):
+            return True
+        seen.add(id(cur))
+        cur = cur.__context__ or cur.__cause__
+    return False
+
+
+def _interrupted() -> None:
+    try:
+        _err("interrupted")
+    except (OSError, ValueError):
+        pass
+
+
+def _main(argv: Sequence[str] | None, sigint: _SigintSeen) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(list(argv) if argv is not None else None)
@@ -530,27 +652,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         _err("a command is required: paper, plan, sweep or swarm (see phfast --help)")
         return 2
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()  # a closed pipe shows here, inside the handlers below
+        return code
     except (UsageError, InvalidInputError) as e:  # includes ScenarioError
+        if sigint.seen:
+            return 130
         _err(str(e))
         return 2
     except BrokenPipeError:  # e.g. phfast sweep ... | head
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-        except (OSError, ValueError, AttributeError):
-            pass
+        _quiet_stdout()
         return 0
     except OSError as e:  # cannot write an output file, ...
+        if sigint.seen:
+            return 130
         if getattr(e, "filename", None) and e.strerror:
             _err(f"{e.filename}: {e.strerror}")
         else:
             _err(str(e))
         return 2
     except KeyboardInterrupt:
-        _err("interrupted")
         return 130
     except Exception as e:
+        if sigint.seen or _during_interrupt(e):  # a Ctrl-C lost on its way up, or a cleanup that failed in it
+            return 130
         if args.debug or os.environ.get("PHFAST_DEBUG"):
             traceback.print_exc()
         _err(f"unexpected {type(e).__name__}: {e}" + ("" if args.debug else " (run with --debug for the traceback)"))

@@ -19,6 +19,7 @@ from typing import Any, Union
 import numpy as np
 
 from . import _core
+from . import args
 from .errors import InvalidInputError
 
 __all__ = ["Circle", "Rectangle", "Polygon", "MovingObstacle", "Obstacle", "as_obstacle", "moving_clearance"]
@@ -26,33 +27,50 @@ __all__ = ["Circle", "Rectangle", "Polygon", "MovingObstacle", "Obstacle", "as_o
 
 def _real(value: Any, name: str) -> float:
     """A finite real number (bool, str, None and NaN refused)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise InvalidInputError(f"{name} must be finite, got {v}")
-    return v
+    return args.real(value, name)
 
 
 def _point(value: Any, name: str) -> tuple[float, float]:
-    if isinstance(value, (str, bytes)):
-        raise TypeError(f"{name} must be an (x, y) pair, got {value!r}")
-    try:
-        x, y = value
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an (x, y) pair, got {value!r}") from None
-    return (_real(x, f"{name}[0]"), _real(y, f"{name}[1]"))
+    """An (x, y) position (m) within ``args.MAX_COORD``."""
+    return args.as_point(value, name)
 
 
 def _set(obj: Any, name: str, value: Any) -> None:
     object.__setattr__(obj, name, value)
 
 
-def _inflation(d: float) -> float:
-    d = _real(d, "d")
-    if d < 0:
-        raise InvalidInputError(f"inflation distance d must be >= 0, got {d}")
+def _inflation(d: Any, base: float = 0.0, what: str = "the size") -> float:
+    """An inflation distance (m): finite, >= 0, and ``base + d`` (the grown
+    radius or rounding) within ``args.MAX_COORD``."""
+    d = args.distance(d, "d")
+    if base + d > args.MAX_COORD:
+        raise InvalidInputError(
+            f"d = {d:g} m grows {what} to {base + d:g} m, beyond the supported {args.MAX_COORD:g} m"
+        )
     return d
+
+
+def _shifted(center: tuple[float, float], dx: Any, dy: Any) -> tuple[float, float]:
+    """``center`` moved by (dx, dy) (m), the result within ``args.MAX_COORD``."""
+    lim = 2 * args.MAX_COORD
+    ddx = args.real(dx, "dx", lo=-lim, hi=lim, unit="m")
+    ddy = args.real(dy, "dy", lo=-lim, hi=lim, unit="m")
+    out = (center[0] + ddx, center[1] + ddy)
+    for name, v in (("dx", out[0]), ("dy", out[1])):
+        if not abs(v) <= args.MAX_COORD:
+            raise InvalidInputError(
+                f"{name}: the translation moves the obstacle to {out}, beyond the supported {args.MAX_COORD:g} m"
+            )
+    return out
+
+
+def _core_shape(make: Any, what: str) -> _core.Shape:
+    """A core shape, its refusal (zero area at float64 precision, a repeated
+    vertex, ...) re-raised naming the caller's arguments."""
+    try:
+        return make()
+    except InvalidInputError as e:
+        raise InvalidInputError(f"{what}: {e}") from None
 
 
 class _ShapeBacked:
@@ -65,8 +83,8 @@ class _ShapeBacked:
         return self._shape.enclosing_circle()
 
     def distance_to(self, point: Sequence[float] | np.ndarray) -> float:
-        """Distance (m) from a point, 0 inside."""
-        return self._shape.distance_to_point(point)
+        """Distance (m) from a point (within ``args.MAX_COORD``), 0 inside."""
+        return self._shape.distance_to_point(_point(point, "point"))
 
     def contains(self, point: Sequence[float] | np.ndarray) -> bool:
         return self.distance_to(point) == 0.0
@@ -92,17 +110,17 @@ class Circle(_ShapeBacked):
 
     def __post_init__(self) -> None:
         _set(self, "center", _point(self.center, "center"))
-        _set(self, "radius", _real(self.radius, "radius"))
-        _set(self, "_shape", _core.Shape.circle(self.center, self.radius))
+        _set(self, "radius", args.distance(self.radius, "radius", positive=True))
+        _set(self, "_shape", _core_shape(lambda: _core.Shape.circle(self.center, self.radius), "radius"))
 
     def enclosing_circle(self) -> tuple[tuple[float, float], float]:
         return self.center, self.radius
 
     def inflated(self, d: float) -> Circle:
-        return Circle(self.center, self.radius + _inflation(d))
+        return Circle(self.center, self.radius + _inflation(d, self.radius, "the radius"))
 
     def translated(self, dx: float, dy: float) -> Circle:
-        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
+        return Circle(_shifted(self.center, dx, dy), self.radius)
 
 
 class _PolygonalMixin(_ShapeBacked):
@@ -111,7 +129,7 @@ class _PolygonalMixin(_ShapeBacked):
     rounding: float
 
     def _rounding_plus(self, d: float) -> float:
-        return self.rounding + _inflation(d)
+        return self.rounding + _inflation(d, self.rounding, "the rounding")
 
 
 @dataclass(frozen=True)
@@ -128,11 +146,14 @@ class Rectangle(_PolygonalMixin):
 
     def __post_init__(self) -> None:
         _set(self, "center", _point(self.center, "center"))
-        for name in ("width", "height", "angle", "rounding"):
-            _set(self, name, _real(getattr(self, name), name))
-        if self.rounding < 0:
-            raise InvalidInputError(f"rounding must be >= 0, got {self.rounding}")
-        base = _core.Shape.rectangle(self.center, self.width, self.height, self.angle)
+        for name in ("width", "height"):
+            _set(self, name, args.distance(getattr(self, name), name, positive=True))
+        _set(self, "angle", _real(self.angle, "angle"))
+        _set(self, "rounding", args.distance(self.rounding, "rounding"))
+        base = _core_shape(
+            lambda: _core.Shape.rectangle(self.center, self.width, self.height, self.angle),
+            f"width x height = {self.width:g} x {self.height:g} m at {self.center}",
+        )
         _set(self, "_shape", base.inflated(self.rounding) if self.rounding else base)
 
     @property
@@ -146,7 +167,7 @@ class Rectangle(_PolygonalMixin):
         return Rectangle(self.center, self.width, self.height, self.angle, self._rounding_plus(d))
 
     def translated(self, dx: float, dy: float) -> Rectangle:
-        return Rectangle((self.center[0] + dx, self.center[1] + dy), self.width, self.height, self.angle, self.rounding)
+        return Rectangle(_shifted(self.center, dx, dy), self.width, self.height, self.angle, self.rounding)
 
 
 @dataclass(frozen=True)
@@ -162,15 +183,15 @@ class Polygon(_PolygonalMixin):
     def __post_init__(self) -> None:
         if isinstance(self.vertices, (str, bytes)):
             raise TypeError("vertices must be a sequence of (x, y) pairs")
+        if isinstance(self.vertices, np.ndarray) and self.vertices.ndim != 2:
+            raise InvalidInputError(f"vertices must be an (n, 2) array, got shape {self.vertices.shape}")
         try:
             raw = list(self.vertices)
         except TypeError:
-            raise TypeError(f"vertices must be a sequence of (x, y) pairs, got {self.vertices!r}") from None
+            raise TypeError(f"vertices must be a sequence of (x, y) pairs, got {args.describe(self.vertices)}") from None
         pts = [_point(v, f"vertices[{i}]") for i, v in enumerate(raw)]
-        _set(self, "rounding", _real(self.rounding, "rounding"))
-        if self.rounding < 0:
-            raise InvalidInputError(f"rounding must be >= 0, got {self.rounding}")
-        base = _core.Shape.polygon(np.array(pts, dtype=float).reshape(-1, 2))
+        _set(self, "rounding", args.distance(self.rounding, "rounding"))
+        base = _core_shape(lambda: _core.Shape.polygon(np.array(pts, dtype=float).reshape(-1, 2)), "vertices")
         base_vertices = base.vertices
         assert base_vertices is not None  # a polygon shape always has vertices
         # Stored as the core keeps them: counter-clockwise, closing vertex dropped.
@@ -191,7 +212,11 @@ class Polygon(_PolygonalMixin):
         return Polygon(self.vertices, self._rounding_plus(d))
 
     def translated(self, dx: float, dy: float) -> Polygon:
-        return Polygon(tuple((x + dx, y + dy) for x, y in self.vertices), self.rounding)
+        cx, cy = self.bounds[0], self.bounds[1]
+        _shifted((cx, cy), dx, dy)  # validates dx, dy (the corner moved furthest is checked by Polygon)
+        _shifted((self.bounds[2], self.bounds[3]), dx, dy)
+        ddx, ddy = float(dx), float(dy)
+        return Polygon(tuple((x + ddx, y + ddy) for x, y in self.vertices), self.rounding)
 
     @classmethod
     def from_shapely(cls, geom: Any) -> Polygon:
@@ -206,13 +231,17 @@ class Polygon(_PolygonalMixin):
 Obstacle = Union[Circle, Rectangle, Polygon]
 
 
-def as_obstacle(obj: Any) -> Obstacle:
-    """An obstacle from a phfast obstacle or a shapely Polygon."""
+def as_obstacle(obj: Any, name: str = "obj") -> Obstacle:
+    """An obstacle from a phfast obstacle or a shapely Polygon; anything
+    else is a TypeError naming ``name``."""
     if isinstance(obj, (Circle, Rectangle, Polygon)):
         return obj
     if getattr(obj, "geom_type", None) == "Polygon":
-        return Polygon.from_shapely(obj)
-    raise TypeError(f"not an obstacle: {type(obj).__name__}")
+        try:
+            return Polygon.from_shapely(obj)
+        except InvalidInputError as e:
+            raise InvalidInputError(f"{name}: {e}") from None
+    raise TypeError(f"{name} is not an obstacle (a Circle, Rectangle, Polygon or shapely Polygon): got {args.describe(obj)}")
 
 
 @dataclass(frozen=True)
@@ -220,35 +249,54 @@ class MovingObstacle:
     """An obstacle moving by translation: with constant ``velocity`` (vx, vy)
     in m/s from its given place at time 0, or through timed ``waypoints``
     ``[(time_s, (x, y)), ...]`` of its centre (piecewise linear; held still
-    before the first and after the last)."""
+    before the first and after the last). Times are finite, at most
+    ``args.MAX_TIME`` s in magnitude and strictly increasing; speeds (the
+    velocity, and between way-points) at most ``args.MAX_SPEED`` m/s."""
 
     shape: Obstacle
     velocity: tuple[float, float] | None = None
     waypoints: tuple[tuple[float, tuple[float, float]], ...] | None = None
 
     def __post_init__(self) -> None:
-        _set(self, "shape", as_obstacle(self.shape))
+        _set(self, "shape", as_obstacle(self.shape, "shape"))
         if (self.velocity is None) == (self.waypoints is None):
             raise InvalidInputError("give exactly one of velocity or waypoints")
         if self.velocity is not None:
-            _set(self, "velocity", _point(self.velocity, "velocity"))
-        else:
-            wps = []
-            for i, wp in enumerate(self.waypoints or ()):
-                try:
-                    t, p = wp
-                except (TypeError, ValueError):
-                    raise InvalidInputError(f"waypoints[{i}] must be (time, (x, y)), got {wp!r}") from None
-                wps.append((_real(t, f"waypoints[{i}].time"), _point(p, f"waypoints[{i}].position")))
-            if not wps:
-                raise InvalidInputError("waypoints must not be empty")
-            if any(b[0] <= a[0] for a, b in zip(wps, wps[1:])):
-                raise InvalidInputError("waypoint times must increase strictly")
-            _set(self, "waypoints", tuple(wps))
+            _set(self, "velocity", args.as_point(self.velocity, "velocity", limit=args.MAX_SPEED, unit="m/s"))
+            return
+        raw: Any = self.waypoints
+        if isinstance(raw, (str, bytes)) or not hasattr(raw, "__iter__") or (isinstance(raw, np.ndarray) and raw.ndim == 0):
+            raise TypeError(f"waypoints must be a sequence of (time, (x, y)), got {args.describe(raw)}")
+        wps: list[tuple[float, tuple[float, float]]] = []
+        for i, wp in enumerate(raw):
+            if isinstance(wp, (str, bytes)):
+                raise TypeError(f"waypoints[{i}] must be (time, (x, y)), got {args.describe(wp)}")
+            try:
+                t, p = wp
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"waypoints[{i}] must be (time, (x, y)), got {args.describe(wp)}") from None
+            wps.append((args.as_time(t, f"waypoints[{i}].time"), _point(p, f"waypoints[{i}].position")))
+        if not wps:
+            raise InvalidInputError("waypoints must not be empty")
+        for i, (a, b) in enumerate(zip(wps, wps[1:]), 1):
+            if not b[0] > a[0]:
+                raise InvalidInputError(
+                    f"waypoint times must increase strictly: waypoints[{i}].time = {b[0]!r} after {a[0]!r}"
+                )
+            speed = math.hypot(b[1][0] - a[1][0], b[1][1] - a[1][1]) / (b[0] - a[0])
+            if not speed <= args.MAX_SPEED:
+                raise InvalidInputError(
+                    f"waypoints[{i}]: the obstacle would move at {speed:g} m/s from waypoints[{i - 1}], "
+                    f"more than the supported {args.MAX_SPEED:g} m/s"
+                )
+        _set(self, "waypoints", tuple(wps))
 
     def offsets(self, horizon: float) -> np.ndarray:
         """The translation of ``shape`` over time as ``(M, 3)`` rows
         ``time, dx, dy`` covering ``[0, horizon]`` seconds."""
+        return self._offsets(args.real(horizon, "horizon", lo=0.0, hi=args.MAX_TIME, unit="s"))
+
+    def _offsets(self, horizon: float) -> np.ndarray:
         if self.velocity is not None:
             h = max(float(horizon), 1e-9)
             vx, vy = self.velocity
@@ -264,28 +312,44 @@ class MovingObstacle:
         return float((np.hypot(*np.diff(o[:, 1:], axis=0).T) / np.diff(o[:, 0])).max())
 
     def position_offset(self, time: float) -> tuple[float, float]:
-        """Translation (m) of the shape at ``time`` (s)."""
-        o = self.offsets(max(time, 1e-9))
+        """Translation (m) of the shape at ``time`` (s; finite, at most
+        ``args.MAX_TIME`` in magnitude)."""
+        return self._position_offset(args.as_time(time, "time"))
+
+    def _position_offset(self, time: float) -> tuple[float, float]:
+        if self.velocity is not None:  # held at its place before time 0
+            t = max(time, 0.0)
+            return (self.velocity[0] * t, self.velocity[1] * t)
+        o = self._offsets(0.0)
         ts = o[:, 0]
         return (float(np.interp(time, ts, o[:, 1])), float(np.interp(time, ts, o[:, 2])))
 
     def from_time(self, t0: float) -> MovingObstacle:
         """The same motion seen from time ``t0`` (s) on: at time 0 the
         obstacle is where this one is at ``t0``."""
-        t0 = _real(t0, "t0")
+        t0 = args.as_time(t0, "t0")
         if self.velocity is not None:
-            return MovingObstacle(self.at(t0), velocity=self.velocity)
+            return MovingObstacle(self._at(t0, "t0"), velocity=self.velocity)
         wps = self.waypoints or ()
         later = tuple((t - t0, p) for t, p in wps if t > t0)
         cx, cy = self.shape.center
-        dx, dy = self.position_offset(t0)
+        dx, dy = self._position_offset(t0)
         first = ((0.0, (cx + dx, cy + dy)),)
         return MovingObstacle(self.shape, waypoints=first + later)
 
     def at(self, time: float) -> Obstacle:
         """The obstacle where it is at ``time`` (s)."""
-        dx, dy = self.position_offset(_real(time, "time"))
-        return self.shape.translated(dx, dy)
+        return self._at(args.as_time(time, "time"), "time")
+
+    def _at(self, time: float, name: str) -> Obstacle:
+        dx, dy = self._position_offset(time)
+        try:
+            return self.shape.translated(dx, dy)
+        except InvalidInputError:
+            raise InvalidInputError(
+                f"{name} = {time:g} s: the obstacle would be moved by ({dx:g}, {dy:g}) m, beyond the supported "
+                f"{args.MAX_COORD:g} m"
+            ) from None
 
 
 def moving_clearance(
@@ -294,12 +358,12 @@ def moving_clearance(
     """Closest approach of a vehicle flying ``path`` (PHPath or PHQuintic) at
     ``speed`` (m/s) from arc length ``s0`` (m) to a moving obstacle, over the
     rest of its flight; certified to ``tol`` (m, default 1e-6 of the scene)."""
-    if not isinstance(obstacle, MovingObstacle):
-        raise TypeError(f"obstacle must be a MovingObstacle, got {type(obstacle).__name__}")
     if not isinstance(path, (_core.PHPath, _core.PHQuintic)):
         raise TypeError(f"path must be a PHPath or a PHQuintic, got {type(path).__name__}")
-    speed = _real(speed, "speed")
-    if speed <= 0:
-        raise InvalidInputError(f"speed must be > 0, got {speed}")
-    horizon = (path.length - _real(s0, "s0")) / speed
-    return _core.moving_clearance(path, speed, obstacle.shape, obstacle.offsets(horizon), s0, tol)
+    speed = args.as_speed(speed, "speed")
+    if not isinstance(obstacle, MovingObstacle):
+        raise TypeError(f"obstacle must be a MovingObstacle, got {type(obstacle).__name__}")
+    length = path.length
+    s = args.real(s0, "s0", lo=0.0, hi=length, unit="m (the path's arc length)")
+    t = args.check_positive(tol, "tol", allow_none=True)
+    return _core.moving_clearance(path, speed, obstacle.shape, obstacle._offsets((length - s) / speed), s, t)

@@ -58,12 +58,14 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 import re
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal, overload
 
+from . import args
 from ._core import Pose
 from .errors import InvalidInputError
 from .experiments import Scenario
@@ -136,29 +138,44 @@ class _Checker:
 
     @overload
     def number(
-        self, table: Mapping[str, Any], name: str, prefix: str, *, required: Literal[True] = True, default: float | None = None
+        self, table: Mapping[str, Any], name: str, prefix: str, *, required: Literal[True] = True,
+        default: float | None = None, limit: float | None = None, unit: str = "",
     ) -> float: ...
     @overload
-    def number(self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float) -> float: ...
+    def number(
+        self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float,
+        limit: float | None = None, unit: str = "",
+    ) -> float: ...
     @overload
     def number(
-        self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: None = None
+        self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: None = None,
+        limit: float | None = None, unit: str = "",
     ) -> float | None: ...
-    def number(self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float | None = None) -> float | None:
+    def number(self, table: Mapping[str, Any], name: str, prefix: str, *, required: bool = True, default: float | None = None,
+               limit: float | None = None, unit: str = "") -> float | None:
         key = _join(prefix, name)
         if name not in table:
             if required:
                 raise self.fail(key, "missing (a number is required)")
             return default
-        return self.as_number(table[name], key)
+        return self.as_number(table[name], key, limit=limit, unit=unit)
 
-    def as_number(self, value: Any, key: str) -> float:
+    def as_number(self, value: Any, key: str, *, limit: float | None = None, unit: str = "") -> float:
+        """A finite number; with ``limit``, of magnitude at most ``limit``
+        (the supported range of :mod:`phfast.args`)."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(key, f"must be a number, got {_describe(value)}")
         v = float(value)
         if not math.isfinite(v):
             raise self.fail(key, f"must be finite, got {v}")
+        if limit is not None and abs(v) > limit:
+            u = f" {unit}" if unit else ""
+            raise self.fail(key, f"must be within +-{limit:g}{u} (the supported magnitude), got {_num(v)}")
         return v
+
+    def coordinate(self, value: Any, key: str) -> float:
+        """A coordinate or length (m) within ``args.MAX_COORD``."""
+        return self.as_number(value, key, limit=args.MAX_COORD, unit="m")
 
     @overload
     def choice(self, table: Mapping[str, Any], name: str, choices: tuple[str, ...], default: str) -> str: ...
@@ -179,15 +196,15 @@ class _Checker:
     def point(self, value: Any, key: str) -> tuple[float, float]:
         if not isinstance(value, list) or len(value) != 2:
             raise self.fail(key, f"must be an [x, y] pair of numbers, got {_describe(value)}")
-        return (self.as_number(value[0], f"{key}[0]"), self.as_number(value[1], f"{key}[1]"))
+        return (self.coordinate(value[0], f"{key}[0]"), self.coordinate(value[1], f"{key}[1]"))
 
     def pose(self, doc: Mapping[str, Any], name: str) -> Pose:
         if name not in doc:
             raise self.fail(name, f"missing: add a [{name}] table with x, y and heading_deg")
         t = self.table(doc[name], name)
         self.no_unknown(t, _POSE_KEYS, name, f"[{name}]")
-        x = self.number(t, "x", name)
-        y = self.number(t, "y", name)
+        x = self.number(t, "x", name, limit=args.MAX_COORD, unit="m")
+        y = self.number(t, "y", name, limit=args.MAX_COORD, unit="m")
         h = self.number(t, "heading_deg", name)
         return Pose.from_degrees(x, y, h)
 
@@ -242,6 +259,24 @@ class _Checker:
     def _positive(self, v: float | None, key: str) -> None:
         if v is None or not v > 0:
             raise self.fail(key, f"must be > 0, got {_num(v)}")
+        if v > args.MAX_COORD:
+            raise self.fail(key, f"must be <= {args.MAX_COORD:g} m (the supported magnitude), got {_num(v)}")
+
+    def distance(self, table: Mapping[str, Any], name: str, default: float | None) -> float | None:
+        """An optional distance (m): finite, >= 0, within ``args.MAX_COORD``."""
+        v = self.number(table, name, "", required=False, default=default)
+        if v is not None and not v >= 0:
+            raise self.fail(name, f"must be >= 0 (m), got {_num(v)}")
+        if v is not None and v > args.MAX_COORD:
+            raise self.fail(name, f"must be <= {args.MAX_COORD:g} m (the supported magnitude), got {_num(v)}")
+        return v
+
+    def ends(self, a: Pose, b: Pose, key: str, what: str) -> None:
+        """Two positions a path joins: distinct and far enough apart."""
+        try:
+            args.check_ends(a, b, ("start", "goal"))
+        except InvalidInputError as e:
+            raise self.fail(key, f"too close to {what}: {e}") from None
 
 
 def _join(prefix: str, name: str) -> str:
@@ -286,18 +321,21 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> Scenario:
     kappa_max = c.number(doc, "kappa_max", "", required=False)
     if kappa_max is not None and not kappa_max > 0:
         raise c.fail("kappa_max", f"must be > 0 (1/m), got {_num(kappa_max)}; leave it out for no curvature bound")
-    d_safe = c.number(doc, "d_safe", "", required=False, default=0.0)
-    if d_safe < 0:
-        raise c.fail("d_safe", f"must be >= 0 (m), got {_num(d_safe)}")
+    d_safe = c.distance(doc, "d_safe", 0.0)
+    assert d_safe is not None
     start = c.pose(doc, "start")
     goal = c.pose(doc, "goal")
     if start.distance_to(goal) == 0.0:
         raise c.fail("goal", f"coincides with the start position {start.position}")
+    c.ends(start, goal, "goal", "the start")
     raw_obs = doc.get("obstacles", [])
     if not isinstance(raw_obs, list):
         raise c.fail("obstacles", f"must be an array of tables ([[obstacles]]), got {_describe(raw_obs)}")
     obstacles = tuple(c.obstacle(o, f"obstacles[{i}]") for i, o in enumerate(raw_obs))
-    return Scenario(start, goal, obstacles, kappa_max, d_safe, name, method, options)
+    try:
+        return Scenario(start, goal, obstacles, kappa_max, d_safe, name, method, options)
+    except (InvalidInputError, TypeError) as e:  # nothing the checks above let through; named if it happens
+        raise c.fail(None, str(e)) from None
 
 
 def parse_toml(text: str, source: str) -> dict[str, Any]:
@@ -334,9 +372,24 @@ def read_text(path: str | Path) -> str:
 def loads_scenario(text: str, source: str = "<string>", name: str = "scenario") -> Scenario:
     """A scenario from TOML text; ``source`` names it in error messages,
     ``name`` is used when the text has no ``name`` key."""
+    check_text_args(text, source, name)
     return _build(parse_toml(text, source), source, name)
+
+
+def check_text_args(text: Any, source: Any, name: Any) -> None:
+    """``loads_*``'s arguments: three strings."""
+    for arg, val in (("text", text), ("source", source), ("name", name)):
+        if not isinstance(val, str):
+            raise TypeError(f"{arg} must be a string, got {args.describe(val)}")
+
+
+def check_file_arg(path: Any) -> None:
+    """``load_*``'s argument: a file name."""
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a file name (str or os.PathLike), got {args.describe(path)}")
 
 
 def load_scenario(path: str | Path) -> Scenario:
     """A scenario from a TOML file (format: see the module docstring)."""
+    check_file_arg(path)
     return loads_scenario(read_text(path), str(path), Path(path).stem or "scenario")

@@ -49,10 +49,11 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from . import args
 from ._core import Pose
 from .errors import InvalidInputError
 from .geometry import MovingObstacle
-from .scenario import ScenarioError, _Checker, _describe, parse_toml, read_text
+from .scenario import ScenarioError, _Checker, _describe, check_file_arg, check_text_args, parse_toml, read_text
 from .swarm import SwarmScenario, formation
 from .swarm.scenario import ARRIVAL_MODES
 
@@ -86,10 +87,12 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
         if v is not None and not v > 0:
             extra = "; leave it out for no curvature bound" if k == "kappa_max" else ""
             raise c.fail(k, f"must be > 0 ({unit}), got {v:g}{extra}")
+        if v is not None and unit == "m/s" and not args.MIN_SPEED <= v <= args.MAX_SPEED:
+            raise c.fail(k, f"must be in [{args.MIN_SPEED:g}, {args.MAX_SPEED:g}] m/s (the supported speeds), got {v:g}")
+        if v is not None and k == "sensor_range" and v > args.MAX_COORD:
+            raise c.fail(k, f"must be <= {args.MAX_COORD:g} m (the supported magnitude), got {v:g}")
     for k in ("d_safe", "d_sep"):
-        v = nums[k]
-        if v is not None and not v >= 0:
-            raise c.fail(k, f"must be >= 0 (m), got {v:g}")
+        c.distance(doc, k, None)
     if ("formation" in doc) == ("vehicles" in doc):
         raise c.fail("formation", "give exactly one of [formation] or [[vehicles]]")
     starts: Sequence[Pose]
@@ -104,8 +107,10 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
         n = f.get("n")
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise c.fail("formation.n", f"must be an integer >= 1, got {_describe(n)}")
-        spacing = c.number(f, "spacing", "formation")
-        arr = c.number(f, "arrival_spacing", "formation", required=False)
+        if n > args.MAX_VEHICLES:
+            raise c.fail("formation.n", f"must be <= {args.MAX_VEHICLES} vehicles, got {n}")
+        spacing = c.number(f, "spacing", "formation", limit=args.MAX_COORD, unit="m")
+        arr = c.number(f, "arrival_spacing", "formation", required=False, limit=args.MAX_COORD, unit="m")
         try:
             starts, goals = formation(base, target, n, spacing, arr)
         except (InvalidInputError, TypeError) as e:
@@ -123,6 +128,7 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
             goals.append(_pose(c, sub, "goal", f"vehicles[{i}]"))
             if (starts[-1].x, starts[-1].y) == (goals[-1].x, goals[-1].y):
                 raise c.fail(f"vehicles[{i}].goal", f"coincides with its start at ({starts[-1].x:g}, {starts[-1].y:g})")
+            c.ends(starts[-1], goals[-1], f"vehicles[{i}].goal", "its start")
     moving = []
     raw_m = doc.get("moving", [])
     if not isinstance(raw_m, list):
@@ -136,7 +142,12 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
         shape = c.obstacle(t["shape"], f"{key}.shape")
         try:
             if "velocity" in t:
-                moving.append(MovingObstacle(shape, velocity=c.point(t["velocity"], f"{key}.velocity")))
+                vel = t["velocity"]
+                vkey = f"{key}.velocity"
+                if not isinstance(vel, list) or len(vel) != 2:
+                    raise c.fail(vkey, f"must be a [vx, vy] pair of numbers (m/s), got {_describe(vel)}")
+                vx, vy = (c.as_number(vel[j], f"{vkey}[{j}]", limit=args.MAX_SPEED, unit="m/s") for j in (0, 1))
+                moving.append(MovingObstacle(shape, velocity=(vx, vy)))
             elif "waypoints" in t:
                 w = t["waypoints"]
                 if not isinstance(w, list) or not w:
@@ -145,8 +156,8 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> SwarmScena
                 for j, row in enumerate(w):
                     if not isinstance(row, list) or len(row) != 3:
                         raise c.fail(f"{key}.waypoints[{j}]", f"must be [t, x, y], got {_describe(row)}")
-                    tt = c.as_number(row[0], f"{key}.waypoints[{j}][0]")
-                    xy = (c.as_number(row[1], f"{key}.waypoints[{j}][1]"), c.as_number(row[2], f"{key}.waypoints[{j}][2]"))
+                    tt = c.as_number(row[0], f"{key}.waypoints[{j}][0]", limit=args.MAX_TIME, unit="s")
+                    xy = (c.coordinate(row[1], f"{key}.waypoints[{j}][1]"), c.coordinate(row[2], f"{key}.waypoints[{j}][2]"))
                     wps.append((tt, xy))
                 moving.append(MovingObstacle(shape, waypoints=tuple(wps)))
             else:
@@ -176,14 +187,20 @@ def _pose(c: _Checker, t: Mapping[str, Any], name: str, prefix: str) -> Pose:
         raise c.fail(key, "missing: a table with x, y and heading_deg")
     p = c.table(t[name], key)
     c.no_unknown(p, ("x", "y", "heading_deg"), key, "a pose")
-    return Pose.from_degrees(c.number(p, "x", key), c.number(p, "y", key), c.number(p, "heading_deg", key))
+    return Pose.from_degrees(
+        c.number(p, "x", key, limit=args.MAX_COORD, unit="m"),
+        c.number(p, "y", key, limit=args.MAX_COORD, unit="m"),
+        c.number(p, "heading_deg", key),
+    )
 
 
 def loads_swarm(text: str, source: str = "<string>", name: str = "swarm") -> SwarmScenario:
     """A swarm scenario from TOML text."""
+    check_text_args(text, source, name)
     return _build(parse_toml(text, source), source, name)
 
 
 def load_swarm(path: str | Path) -> SwarmScenario:
     """A swarm scenario from a TOML file (format: the module docstring)."""
+    check_file_arg(path)
     return loads_swarm(read_text(path), str(path), Path(path).stem or "swarm")

@@ -12,6 +12,7 @@ the axes, to the right, so they never hide a path.
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Callable
 from pathlib import Path as FsPath
@@ -19,7 +20,10 @@ from typing import Any
 
 import numpy as np
 
+from . import args
+from .errors import InvalidInputError
 from .geometry import Circle, Obstacle
+from .plots.base import figure_format
 from .swarm import SwarmPlan, Timeline
 
 __all__ = ["INSTALL_HINT", "unavailable", "plot_swarm_plan", "plot_flight", "animate_flight"]
@@ -52,6 +56,22 @@ def unavailable() -> str | None:
     except ImportError as e:
         return str(e)
     return None
+
+
+def _check(plan: Any, tl: Any, path: Any, name: str, gif: bool = False) -> None:
+    """The figure functions' arguments, before anything is drawn."""
+    _mpl()
+    if not isinstance(plan, SwarmPlan):
+        raise TypeError(f"plan must be a SwarmPlan, got {args.describe(plan)}")
+    if tl is not None and not isinstance(tl, Timeline):
+        raise TypeError(f"tl must be a Timeline, got {args.describe(tl)}")
+    if gif:
+        if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"{name} must be an output file name (str or os.PathLike), got {args.describe(path)}")
+        if FsPath(path).suffix.lower() != ".gif":
+            raise InvalidInputError(f"{name} must be a .gif file, got {str(path)!r}")
+    else:
+        figure_format(path, name)
 
 
 def _figure(width: float, height: float) -> Any:
@@ -171,7 +191,7 @@ def _size(plan: SwarmPlan, extra: np.ndarray | None = None, legend_in: float = 2
 
 def plot_swarm_plan(plan: SwarmPlan, path: str | FsPath) -> str:
     """The planned paths, obstacles and the pairwise minimum separation."""
-    _mpl()
+    _check(plan, None, path, "path")
     from matplotlib.lines import Line2D
 
     sc = plan.scenario
@@ -212,7 +232,7 @@ def _wrap(text: str, width: int = 80) -> str:
 
 def plot_flight(plan: SwarmPlan, tl: Timeline, path: str | FsPath) -> str:
     """The flown paths, pop-up obstacles and the re-planning points."""
-    _mpl()
+    _check(plan, tl, path, "path")
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -272,7 +292,10 @@ def animate_flight(
     detected), the re-planning points as they happen, the time in the
     title and a progress bar under the axes. ``progress(done, total)`` is
     called after each rendered frame."""
-    _mpl()
+    _check(plan, tl, path, "path", gif=True)
+    frames = int(args.check_count(frames, "frames", 2, maximum=10_000) or 2)
+    fps = int(args.check_count(fps, "fps", 1, maximum=100) or 1)
+    args.check_callable(progress, "progress")
     from matplotlib.animation import PillowWriter
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle as CirclePatch

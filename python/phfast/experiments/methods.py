@@ -16,6 +16,10 @@ import math
 import time
 from typing import Any
 
+from collections.abc import Mapping
+
+from .. import args as v
+from ..errors import InvalidInputError
 from ..planning import PlanResult, free_length
 from .scenes import Scenario
 
@@ -43,13 +47,24 @@ METHODS: dict[str, dict[str, Any]] = {
 
 def capped_ok(r: PlanResult, l_free: float) -> bool:
     """Feasible under the capped definition."""
+    if not isinstance(r, PlanResult):
+        raise TypeError(f"r must be a PlanResult, got {v.describe(r)}")
+    if not v.is_real(l_free):
+        raise TypeError(f"l_free must be a length > 0 (m, inf allowed), got {v.describe(l_free)}")
+    if not float(l_free) > 0:
+        raise InvalidInputError(f"l_free must be a length > 0 (m, inf allowed), got {l_free!r}")
     return bool(r.feasible and r.length <= CAP_RATIO * l_free * (1 + 1e-9))
 
 
 def run_methods(sc: Scenario, methods: dict[str, dict[str, Any]] | None = None) -> dict[str, tuple[PlanResult, float]]:
     """Plans ``sc`` with each method: label -> (result, seconds)."""
+    from .sweeps import check_methods
+
+    if not isinstance(sc, Scenario):
+        raise TypeError(f"sc must be an experiments.Scenario, got {v.describe(sc)}")
+    chosen = check_methods(methods if methods is not None else METHODS, ("auto", "direct", "curvature", "waypoint"))
     out: dict[str, tuple[PlanResult, float]] = {}
-    for label, args in (methods or METHODS).items():
+    for label, args in chosen.items():
         args = dict(args)
         method = args.pop("method")
         t0 = time.perf_counter()
@@ -62,6 +77,13 @@ def method_table(sc: Scenario, results: dict[str, tuple[PlanResult, float]]) -> 
     """Rows: method, feasible (any length), feasible (capped), length and
     length / L_free, bending energy, max curvature, clearance, waypoints,
     iterations, time, reason."""
+    if not isinstance(sc, Scenario):
+        raise TypeError(f"sc must be an experiments.Scenario, got {v.describe(sc)}")
+    if not isinstance(results, Mapping):
+        raise TypeError(f"results must be a dict of label -> (PlanResult, seconds), got {v.describe(results)}")
+    for label, item in results.items():
+        if not (isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], PlanResult) and v.is_real(item[1])):
+            raise TypeError(f"results[{label!r}] must be (PlanResult, seconds), got {v.describe(item)}")
     l_free = free_length(sc.start, sc.goal, sc.kappa_max)
     rows = []
     for label, (r, dt) in results.items():

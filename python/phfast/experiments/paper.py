@@ -4,6 +4,7 @@ the bounds, the figures and ``report.md``."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from contextlib import ExitStack
 from pathlib import Path
@@ -11,13 +12,14 @@ from typing import Any
 
 import numpy as np
 
+from .. import args as va
 from ..planning import free_length
 from .claims import DEFINITIONS, band_row, case_premise_row, claim1, claim_rows, like_with_like
 from .methods import METHODS, PAPER_RULE, method_table, run_methods
 from .report import report
 from .scenes import paper_scenario, placements
 from .sensitivity import sensitivity
-from .sweeps import SweepResult, process_pool, sweep
+from .sweeps import SweepResult, abort_pool, process_pool, sweep
 from .tables import markdown_table, write_csv
 
 __all__ = ["run_paper", "PLACEMENT_METHODS", "PROPOSED"]
@@ -44,6 +46,15 @@ def _save_sweep(sw: SweepResult, out: Path, name: str) -> None:
     np.savez_compressed(out / f"sweep_{name}.npz", **arrays)
 
 
+def _stop_on_error(pool: Any) -> Callable[..., bool]:
+    def stop(exc_type: Any, exc: Any, tb: Any) -> bool:
+        if exc_type is not None:
+            abort_pool(pool)
+        return False  # the exception goes on
+
+    return stop
+
+
 def run_paper(
     out_dir: str | Path = "phfast-paper",
     quick: bool = False,
@@ -55,6 +66,12 @@ def run_paper(
     (``.npz``), figures (with matplotlib) and ``report.md`` to ``out_dir``.
     ``quick`` uses coarse sweeps and a reduced sensitivity grid (for tests).
     Returns the tables it wrote."""
+    if isinstance(out_dir, bool) or not isinstance(out_dir, (str, os.PathLike)):
+        raise TypeError(f"out_dir must be a directory name (str or os.PathLike), got {va.describe(out_dir)}")
+    quick = va.check_flag(quick, "quick")
+    va.check_callable(progress, "progress")
+    va.check_callable(log, "log", allow_none=False)
+    workers = int(va.check_count(workers, "workers", 1, maximum=va.MAX_WORKERS) or 1)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sc = paper_scenario()
@@ -79,7 +96,11 @@ def run_paper(
     full = np.arange(0.0, 360.0, 30.0 if quick else 5.0)
     q1 = np.arange(0.0, 90.0, 15.0 if quick else 2.5)
     with ExitStack() as stack:
-        pool = stack.enter_context(process_pool(workers)) if workers > 1 else None
+        pool = process_pool(workers) if workers > 1 else None
+        if pool is not None:
+            stack.callback(pool.shutdown)
+            # On Ctrl-C or an error, the workers are stopped, not waited for.
+            stack.push(_stop_on_error(pool))
         log(f"sweep: {len(full)} x {len(full)} heading pairs over the full circle ...")
         sw_full = sweep(sc, full, full, progress=progress, workers=workers, executor=pool).with_paper_method()
         log(f"sweep: {len(q1)} x {len(q1)} heading pairs over the first quadrant ...")

@@ -15,9 +15,13 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any, cast
 
+from collections.abc import Mapping
+
+from .. import args
 from .._core import Pose
 from ..geometry import Circle, Obstacle, Polygon, Rectangle
-from ..planning import Method, PlanResult, plan
+from ..planning import METHODS, Method, PlanResult, plan
+from ..planning.api import check_options
 
 __all__ = ["Scenario", "PAPER_OBSTACLE", "paper_scenario", "placements"]
 
@@ -35,10 +39,26 @@ class Scenario:
     method: str = "auto"
     options: dict[str, Any] = field(default_factory=dict, compare=False)
 
+    def __post_init__(self) -> None:
+        # Every field checked as plan() checks its arguments, so that a bad
+        # scene fails here, naming the field, not later in a sweep's worker.
+        s, g = args.as_pose(self.start, "start"), args.as_pose(self.goal, "goal")
+        args.check_ends(s, g)
+        k, d = args.check_bounds(self.kappa_max, self.d_safe)
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a string, got {args.describe(self.name)}")
+        args.check_choice(self.method, "method", METHODS)
+        if not isinstance(self.options, Mapping):
+            raise TypeError(f"options must be a dict of plan() options, got {args.describe(self.options)}")
+        check_options(dict(self.options))
+        for name, value in (("start", s), ("goal", g), ("obstacles", tuple(args.as_obstacles(self.obstacles))),
+                            ("kappa_max", k), ("d_safe", d), ("options", dict(self.options))):
+            object.__setattr__(self, name, value)
+
     def with_headings(self, start_deg: float, goal_deg: float) -> Scenario:
         """The same scene with other start and goal headings (degrees)."""
-        s = Pose.from_degrees(self.start.x, self.start.y, start_deg)
-        g = Pose.from_degrees(self.goal.x, self.goal.y, goal_deg)
+        s = Pose.from_degrees(self.start.x, self.start.y, args.real(start_deg, "start_deg", unit="deg"))
+        g = Pose.from_degrees(self.goal.x, self.goal.y, args.real(goal_deg, "goal_deg", unit="deg"))
         return replace(self, start=s, goal=g)
 
     def with_bounds(self, kappa_max: float | None, d_safe: float) -> Scenario:
@@ -48,7 +68,9 @@ class Scenario:
     def plan(self, method: str | None = None, **options: Any) -> PlanResult:
         """``plan()`` on this scene, with its options updated by ``options``."""
         opts = {**self.options, **options}
-        chosen = cast(Method, method or self.method)  # plan() checks the name at run time
+        if method is not None:
+            args.check_choice(method, "method", METHODS)
+        chosen = cast(Method, method or self.method)
         return plan(self.start, self.goal, self.obstacles, self.kappa_max, self.d_safe, chosen, **opts)
 
 

@@ -8,8 +8,11 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from typing import Any
 
+import math
+
 import numpy as np
 
+from .. import args as v
 from ..planning import free_length, plan_curvature, plan_waypoint
 from .claims import band_row, claim1
 from .methods import capped_ok
@@ -20,6 +23,17 @@ __all__ = ["KAPPAS", "D_SAFES", "sensitivity"]
 
 KAPPAS = (0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5)
 D_SAFES = (0.5, 1.0, 2.0)
+
+
+def _values(value: Any, name: str) -> list[float]:
+    if (
+        isinstance(value, (str, bytes))
+        or not isinstance(value, (Sequence, np.ndarray))
+        or (isinstance(value, np.ndarray) and value.ndim != 1)
+        or len(value) == 0
+    ):
+        raise TypeError(f"{name} must be a non-empty sequence of numbers, got {v.describe(value)}")
+    return [v.real(x, f"{name}[{i}]") for i, x in enumerate(value)]
 
 
 def sensitivity(
@@ -36,10 +50,23 @@ def sensitivity(
     definitions) and claim 1's verdict; on the first-quadrant sweep (step
     ``q1_step`` degrees), claim 3's numbers and verdicts. ``workers`` and
     ``executor`` as for :func:`~.sweeps.sweep`."""
-    q1 = np.arange(0.0, 90.0, q1_step)
+    if not isinstance(sc, Scenario):
+        raise TypeError(f"sc must be an experiments.Scenario, got {v.describe(sc)}")
+    step = v.real(q1_step, "q1_step", lo=0.0, hi=90.0, lo_open=True, unit="deg")
+    ks = _values(kappas, "kappas")
+    ds = _values(d_safes, "d_safes")
+    for i, kv in enumerate(ks):
+        v.check_positive(kv, f"kappas[{i}]")
+    for i, dv in enumerate(ds):
+        v.distance(dv, f"d_safes[{i}]")
+    n_q1 = math.ceil(90.0 / step)
+    v.check_size(n_q1 * n_q1 * len(ks) * len(ds), "q1_step", v.MAX_PAIRS, "heading pairs (over every kappa_max x d_safe)")
+    v.check_callable(progress, "progress")
+    v.check_count(workers, "workers", 1, maximum=v.MAX_WORKERS)
+    q1 = np.arange(0.0, 90.0, step)
     rows = []
-    for d_safe in d_safes:
-        for kappa in kappas:
+    for d_safe in ds:
+        for kappa in ks:
             s = sc.with_bounds(kappa, d_safe)
             l_free = free_length(s.start, s.goal, kappa)
             base = plan_curvature(s.start, s.goal, s.obstacles, kappa, d_safe, objective="length", explain=False)

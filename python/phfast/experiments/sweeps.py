@@ -5,21 +5,26 @@ planned by each method, feasibility under both definitions
 from __future__ import annotations
 
 import math
+import signal
 import time
 from collections.abc import Callable, Iterable, Sequence
 import multiprocessing
 from concurrent.futures import Executor, ProcessPoolExecutor
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from .. import args as v
 from ..cases import SAFE_CASES
+from ..errors import InvalidInputError
+from ..planning.api import _CURVATURE_OPTIONS, _WAYPOINT_OPTIONS, check_options
 from ..planning import free_length, plan_curvature, plan_waypoint
 from .methods import CAP_RATIO
 from .scenes import Scenario
 
-__all__ = ["SWEEP_METHODS", "PAPER_METHOD", "SweepResult", "sweep", "band_mask", "PAPER_BAND", "process_pool"]
+__all__ = ["SWEEP_METHODS", "PAPER_METHOD", "SweepResult", "sweep", "band_mask", "PAPER_BAND", "process_pool", "abort_pool"]
 
 Progress = Callable[[int, int], None]
 
@@ -98,10 +103,21 @@ class SweepResult:
         return rows
 
 
+def check_band(band: Any) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``((start lo, start hi), (goal lo, goal hi))`` in degrees."""
+    if isinstance(band, (str, bytes)) or not isinstance(band, Sequence) or len(band) != 2:
+        raise TypeError(f"band must be ((start lo, start hi), (goal lo, goal hi)) degrees, got {v.describe(band)}")
+    s0, s1 = v.as_point(band[0], "band[0]", limit=math.inf, unit="deg")
+    g0, g1 = v.as_point(band[1], "band[1]", limit=math.inf, unit="deg")
+    return (s0, s1), (g0, g1)
+
+
 def band_mask(res: SweepResult, band: tuple[tuple[float, float], tuple[float, float]] = PAPER_BAND) -> np.ndarray:
     """Which pairs lie inside the paper's band (start and goal headings)."""
+    if not isinstance(res, SweepResult):
+        raise TypeError(f"res must be a SweepResult, got {v.describe(res)}")
+    (s0, s1), (g0, g1) = check_band(band)
     s, g = np.meshgrid(res.start_deg, res.goal_deg, indexing="ij")
-    (s0, s1), (g0, g1) = band
     return (s >= s0) & (s <= s1) & (g >= g0) & (g <= g1)
 
 
@@ -124,10 +140,60 @@ def _plan_row(sc: Scenario, sd: float, gdeg: np.ndarray, methods: dict[str, dict
     return [_plan_pair(sc, sd, gd, methods) for gd in gdeg]
 
 
+def _worker_init() -> None:
+    """Workers leave Ctrl-C to the parent (which cancels the sweep): no
+    traceback from every worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def process_pool(workers: int) -> ProcessPoolExecutor:
     """A pool of ``workers`` spawned processes for sweeps (spawned, not
     forked: a fork would copy the Rust thread pool's state, not its threads)."""
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    n = int(v.check_count(workers, "workers", 1, maximum=v.MAX_WORKERS) or 1)
+    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init)
+
+
+def abort_pool(pool: Executor) -> None:
+    """Stops a pool at once (an interrupt or an error): pending rows are
+    cancelled and a process pool's workers are terminated, not waited for."""
+    # The workers first: the pool's manager thread then sees them gone,
+    # fails what was left and ends, so the shutdown below returns at once.
+    # Called while an exception (Ctrl-C) is in flight: it never raises.
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        try:
+            proc.terminate()
+        except Exception:  # already gone
+            pass
+    try:
+        pool.shutdown(wait=True, cancel_futures=True)
+    except Exception:
+        pass
+
+
+def check_methods(methods: Any, kinds: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """``methods``: label -> planner arguments (``method`` one of ``kinds``
+    and valid options for it), checked before anything runs."""
+    if not isinstance(methods, Mapping) or not methods:
+        raise TypeError(f"methods must be a non-empty dict of label -> planner arguments, got {v.describe(methods)}")
+    out: dict[str, dict[str, Any]] = {}
+    for label, opts in methods.items():
+        if not isinstance(opts, Mapping):
+            raise TypeError(f"methods[{label!r}] must be a dict of planner arguments, got {v.describe(opts)}")
+        if opts.get("method") not in kinds:
+            raise InvalidInputError(f"methods[{label!r}]: method must be one of {tuple(kinds)}, got {opts.get('method')!r}")
+        rest = {k: val for k, val in opts.items() if k != "method"}
+        allowed = {"curvature": _CURVATURE_OPTIONS, "waypoint": _WAYPOINT_OPTIONS}.get(
+            opts["method"], _CURVATURE_OPTIONS + _WAYPOINT_OPTIONS
+        )
+        for k in rest:
+            if k not in allowed:
+                raise TypeError(f"methods[{label!r}]: {k!r} is not an option of the {opts['method']} method")
+        try:
+            check_options(rest)
+        except (InvalidInputError, TypeError) as e:
+            raise type(e)(f"methods[{label!r}]: {e}") from None
+        out[str(label)] = dict(opts)
+    return out
 
 
 def sweep(
@@ -147,11 +213,16 @@ def sweep(
     ``concurrent.futures.Executor``), else on ``workers`` processes (spawned:
     the planners are partly Python, so threads would share one core), or in
     this process for ``workers=1``. Results do not depend on how they run."""
-    methods = methods or SWEEP_METHODS
-    for label, args in methods.items():
-        if args.get("method") not in ("curvature", "waypoint"):
-            raise ValueError(f"methods[{label!r}]: method must be 'curvature' or 'waypoint', got {args.get('method')!r}")
-    sdeg, gdeg = np.asarray(start_deg, float), np.asarray(goal_deg, float)
+    if not isinstance(sc, Scenario):
+        raise TypeError(f"sc must be an experiments.Scenario, got {v.describe(sc)}")
+    methods = check_methods(methods if methods is not None else SWEEP_METHODS, ("curvature", "waypoint"))
+    sdeg = v.as_real_array(start_deg, "start_deg", (None,), min_len=1, max_len=v.MAX_PAIRS)
+    gdeg = v.as_real_array(goal_deg, "goal_deg", (None,), min_len=1, max_len=v.MAX_PAIRS)
+    v.check_size(len(sdeg) * len(gdeg), "start_deg x goal_deg", v.MAX_PAIRS, "heading pairs")
+    v.check_callable(progress, "progress")
+    workers = int(v.check_count(workers, "workers", 1, maximum=v.MAX_WORKERS) or 1)
+    if executor is not None and not isinstance(executor, Executor):
+        raise TypeError(f"executor must be a concurrent.futures.Executor or None, got {v.describe(executor)}")
     shape = (len(sdeg), len(gdeg))
     feas = {m: np.zeros(shape, bool) for m in methods}
     energy = {m: np.full(shape, np.nan) for m in methods}
@@ -175,6 +246,11 @@ def sweep(
                 case[i, j], l_free[i, j] = c, lf
             if progress:
                 progress((i + 1) * shape[1], shape[0] * shape[1])
+    except BaseException:  # Ctrl-C, an error in a row: stop the own pool at once
+        if own is not None:
+            abort_pool(own)
+            own = None
+        raise
     finally:
         if own is not None:
             own.shutdown(cancel_futures=True)

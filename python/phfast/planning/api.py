@@ -9,7 +9,7 @@ from .. import args as v
 from .._core import PHPath, PHQuintic, Pose
 from ..cases import classify
 from ..errors import InvalidInputError
-from .baseline import plan_curvature
+from .baseline import check_length_ratio, check_tol, plan_curvature
 from .result import PlanResult, make_result
 from .verify import blocked_end
 from .waypoint import RULES, plan_waypoint
@@ -34,8 +34,9 @@ AUTO_POLISH = {"refine": True, "effort": "light", "tol": 5e-2}
 AUTO_LOOP = 1.25
 
 
-def _check_options(options: dict[str, Any]) -> None:
-    """Every option is validated up front, whichever method runs."""
+def check_options(options: dict[str, Any]) -> None:
+    """Every option of :func:`plan` is validated up front, whichever method
+    runs (also by ``experiments.Scenario`` and the sweeps)."""
     for key, val in options.items():
         if key not in _WAYPOINT_OPTIONS + _CURVATURE_OPTIONS:
             raise TypeError(f"plan() got an unexpected option {key!r}")
@@ -55,10 +56,12 @@ def _check_options(options: dict[str, Any]) -> None:
             v.check_grid(val)
         elif key == "k_range":
             v.check_k_range(val)
-        elif key in ("tol", "max_length"):
-            v.check_positive(val, key, allow_none=key == "max_length")
-        elif key == "max_length_ratio":
+        elif key == "tol":
+            check_tol(val)
+        elif key == "max_length":
             v.check_positive(val, key, allow_none=True)
+        elif key == "max_length_ratio":
+            check_length_ratio(val)
         elif key in ("refine", "explain"):
             v.check_flag(val, key)
 
@@ -90,13 +93,12 @@ def plan(
     search costs ten to a hundred times more. Shortest, not least energy: the baseline's
     least-energy curve is often a loop many chords long."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
-    if s.distance_to(g) == 0.0:
-        raise InvalidInputError(f"start and goal positions coincide: {s.position}")
+    v.check_ends(s, g)
     kappa_max, d_safe = v.check_bounds(kappa_max, d_safe)
     if not isinstance(method, str) or method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
     obs = v.as_obstacles(obstacles)
-    _check_options(options)
+    check_options(options)
     mode = options.get("mode", "paper")
     case = classify(s, g, mode)
     wp_opts = {k: val for k, val in options.items() if k in _WAYPOINT_OPTIONS}

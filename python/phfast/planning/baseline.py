@@ -106,7 +106,7 @@ class _Problem:
         return values, viol
 
     def _violations(self, ok: np.ndarray, length: np.ndarray, kappa: np.ndarray, clear: np.ndarray) -> np.ndarray:
-        with np.errstate(invalid="ignore", divide="ignore"):
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             viol = np.where(np.isfinite(length), np.maximum(length / self.max_length - 1.0, 0.0), np.inf)
             if self.kappa_max is not None:
                 viol = viol + np.maximum(np.where(np.isfinite(kappa), kappa, 0.0) / self.kappa_max - 1.0, 0.0)
@@ -166,22 +166,45 @@ def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], ce
 
 
 def _validate(start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode,
-              refine, explain):
+              refine, explain, max_length=None, effort="full", case=None):
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
-    if s.distance_to(g) == 0.0:
-        raise InvalidInputError(f"start and goal positions coincide: {s.position}")
+    v.check_ends(s, g)
     k, d = v.check_bounds(kappa_max, d_safe)
     v.check_choice(objective, "objective", ("energy", "length"))
     v.check_choice(mode, "mode", ("paper", "chord"))
     kr = v.check_k_range(k_range)
     n = v.check_grid(grid)
-    t = v.check_positive(tol, "tol")
+    t = check_tol(tol)
     v.check_flag(refine, "refine")
     v.check_flag(explain, "explain")
-    ratio = v.check_positive(max_length_ratio, "max_length_ratio", allow_none=True)
-    if ratio is not None and ratio < 1.0:
-        raise InvalidInputError(f"max_length_ratio must be >= 1, got {max_length_ratio!r}")
+    ratio = check_length_ratio(max_length_ratio)
+    v.check_positive(max_length, "max_length", allow_none=True)
+    v.check_choice(effort, "effort", tuple(EFFORTS))
+    if case is not None and not isinstance(case, CaseInfo):
+        raise TypeError(f"case must be a CaseInfo or None, got {v.describe(case)}")
     return s, g, v.as_obstacles(obstacles), k, d, kr, n, t, ratio
+
+
+#: The smallest ``tol`` (relative change of k): below it float64 cannot
+#: tell the steps apart.
+MIN_TOL = 1e-12
+
+
+def check_tol(value: Any) -> float:
+    """The baseline's ``tol``: finite, ``>= MIN_TOL``."""
+    t = v.check_positive(value, "tol")
+    assert t is not None
+    if t < MIN_TOL:
+        raise InvalidInputError(f"tol must be >= {MIN_TOL:g} (a relative step of k), got {value!r}")
+    return t
+
+
+def check_length_ratio(value: Any) -> float | None:
+    """``max_length_ratio``: None or finite and ``>= 1``."""
+    ratio = v.check_positive(value, "max_length_ratio", allow_none=True)
+    if ratio is not None and ratio < 1.0:
+        raise InvalidInputError(f"max_length_ratio must be >= 1, got {value!r}")
+    return ratio
 
 
 def plan_curvature(
@@ -215,7 +238,8 @@ def plan_curvature(
     result explains itself with the least-bent clearing curve (its path is
     that curve); ``explain=False`` skips that search (faster, for sweeps)."""
     s, g, obs, kappa_max, d_safe, k_range, grid, tol, ratio = _validate(
-        start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode, refine, explain
+        start, goal, obstacles, kappa_max, d_safe, objective, k_range, grid, tol, max_length_ratio, mode, refine, explain,
+        max_length, effort, case,
     )
     case = case or classify(s, g, mode)
     chord = s.distance_to(g)
@@ -361,5 +385,6 @@ def free_length(
     length, no obstacles); ``inf`` if no single quintic in ``k_range`` obeys
     ``kappa_max``. The reference length of the capped definition of feasible."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
+    v.check_ends(s, g)
     k, _ = v.check_bounds(kappa_max, 0.0)
     return _free_length(s, g, k, v.check_k_range(k_range), v.check_grid(grid))

@@ -94,9 +94,10 @@ def chain_scores(
             clearances(first.take(sel), obstacles, d_safe), clearances(second.take(sel), second_obstacles, d_safe)
         )
     ok = bent & clear_mask(clear, d_safe, scale)
-    viol = np.where(bent, np.maximum(d_safe - clear, 0.0) / max(d_safe, tiny) + (clear <= 0.0), 1.0)
-    if kappa_max is not None:
-        viol = viol + np.maximum(kappa / kappa_max - 1.0, 0.0)
+    with np.errstate(over="ignore", invalid="ignore"):  # a tiny kappa_max: an infinite violation, as it should be
+        viol = np.where(bent, np.maximum(d_safe - clear, 0.0) / max(d_safe, tiny) + (clear <= 0.0), 1.0)
+        if kappa_max is not None:
+            viol = viol + np.maximum(kappa / kappa_max - 1.0, 0.0)
     violation[idx] = np.where(ok, 0.0, viol)
     feasible[idx] = ok
     good = np.flatnonzero(ok)

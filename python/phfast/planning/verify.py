@@ -81,10 +81,16 @@ def kappa_mask(kappa: np.ndarray, kappa_max: float | None) -> np.ndarray:
 
 
 def min_path_clearance(path: PHPath, obstacles: Sequence[Obstacle]) -> float:
-    """Smallest exact clearance (m) of ``path`` over ``obstacles`` (inf for none)."""
-    if not obstacles:
+    """Smallest exact clearance (m) of ``path`` (a ``PHPath`` or
+    ``PHQuintic``) over ``obstacles`` (inf for none)."""
+    if not isinstance(path, (PHPath, PHQuintic)):
+        raise TypeError(f"path must be a PHPath or PHQuintic, got {args.describe(path)}")
+    obs = args.as_obstacles(obstacles)
+    if not obs:
         return math.inf
-    return path.min_clearance(list(obstacles))[0]
+    if isinstance(path, PHQuintic):
+        path = PHPath([path])
+    return path.min_clearance(obs)[0]
 
 
 def check_path(

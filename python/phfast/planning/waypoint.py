@@ -14,7 +14,6 @@ import numpy as np
 
 from .._core import PHPath, Pose
 from ..cases import CaseInfo, Mode, classify, intermediate_heading
-from ..errors import InvalidInputError
 from ..geometry import Obstacle
 from .. import args as v
 from .chains import Objective, chain_scores, join
@@ -109,16 +108,17 @@ def _tune_magnitudes(poses, kscales, obstacles, kappa_max, d_safe):
     return best[1], len(factors)
 
 
-def _validate(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints):
+def _validate(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints, case=None):
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
-    if s.distance_to(g) == 0.0:
-        raise InvalidInputError(f"start and goal positions coincide: {s.position}")
+    v.check_ends(s, g)
     k, d = v.check_bounds(kappa_max, d_safe)
     v.check_choice(rule, "rule", RULES)
     v.check_choice(mode, "mode", ("paper", "chord"))
     v.check_choice(objective, "objective", ("energy", "length"))
     it = v.check_count(max_iterations, "max_iterations", 0)
     nw = v.check_count(max_waypoints, "max_waypoints", 0, allow_none=True)
+    if case is not None and not isinstance(case, CaseInfo):
+        raise TypeError(f"case must be a CaseInfo or None, got {v.describe(case)}")
     return s, g, v.as_obstacles(obstacles), k, d, it, nw
 
 
@@ -148,7 +148,7 @@ def plan_waypoint(
     classified it already."""
     rule = DEFAULT_RULE if rule is None else rule
     s, g, obs, kappa_max, d_safe, max_iterations, max_wp = _validate(
-        start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints
+        start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints, case
     )
     case = case or classify(s, g, mode)
     blocked = blocked_end(s, g, obs, d_safe)

@@ -19,7 +19,7 @@ functions drawing several panels take an output file or a ``Figure``. They
 return the file name written (``None`` when drawing into an Axes/Figure).
 """
 
-from .base import INSTALL_HINT, Scene, Sweep, available, new_figure, require
+from .base import INSTALL_HINT, Scene, Sweep, available, figure_format, new_figure, require
 from .cases_fig import case_example, fig_cases
 from .draw import (curvature_profile, draw_corridor, draw_curvature, draw_endpoints, draw_obstacles, draw_path,
                    draw_pose, draw_waypoints, offset_points, path_label, rounded_outline)
@@ -37,6 +37,7 @@ __all__ = [
     "available",
     "require",
     "new_figure",
+    "figure_format",
     "plot_plan",
     "paper_figures",
     "draw_obstacles",

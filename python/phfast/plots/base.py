@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path as FsPath
 from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
@@ -19,6 +20,7 @@ from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
 import numpy as np
 
 from .._core import Pose
+from ..errors import InvalidInputError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..planning import PlanResult
@@ -31,6 +33,7 @@ __all__ = [
     "require",
     "needs_matplotlib",
     "new_figure",
+    "figure_format",
 ]
 
 INSTALL_HINT = 'pip install "phfast[plot]"'
@@ -147,7 +150,14 @@ def needs_matplotlib(fn: Callable[P, R]) -> Callable[P, R]:
 
 
 def new_figure(figsize: tuple[float, float], **kw: Any) -> Any:
-    """A Figure with an Agg canvas (no pyplot, no global backend switch)."""
+    """A Figure with an Agg canvas (no pyplot, no global backend switch);
+    ``figsize`` (inches) each in (0, 1000]."""
+    from .. import args
+
+    w, h = args.as_point(figsize, "figsize", limit=1000.0, unit="in")
+    if not (w > 0 and h > 0):
+        raise InvalidInputError(f"figsize must be two sizes > 0 (inches), got {figsize!r}")
+    figsize = (w, h)
     require()
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -180,6 +190,7 @@ def single(target: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
         return None, target
     if is_figure(target):
         return None, target.add_subplot()
+    figure_format(target, "target")  # a file matplotlib can write, checked before drawing
     fig = new_figure(figsize)
     return fig, fig.add_subplot()
 
@@ -188,14 +199,39 @@ def multi(target: Any, figsize: tuple[float, float]) -> tuple[Any, Any]:
     """(figure to save or None, figure to draw on) for a multi-panel function."""
     if is_figure(target):
         return None, target
+    figure_format(target, "target")  # a file matplotlib can write, checked before drawing
     fig = new_figure(figsize)
     return fig, fig
+
+
+def figure_format(target: Any, name: str = "path_or_file") -> str:
+    """The image format of output file ``target`` (its extension, png when
+    it has none), refused (an InvalidInputError naming ``name``) unless
+    matplotlib can write it; a target that is not a file name is a TypeError."""
+    if isinstance(target, bool) or not isinstance(target, (str, os.PathLike)):
+        raise TypeError(f"{name} must be an output file name (str or os.PathLike), got {type(target).__name__} {target!r}")
+    require()
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    supported = FigureCanvasBase.get_supported_filetypes()
+    ext = FsPath(target).suffix.lower().lstrip(".")
+    if not str(target) or str(target).endswith(("/", os.sep)):
+        raise InvalidInputError(f"{name} must be a file name, got {str(target)!r}")
+    if not ext:
+        return "png"
+    if ext not in supported:
+        raise InvalidInputError(
+            f"{name}: cannot write a figure as {str(target)!r}: unsupported format {'.' + ext!r} "
+            f"(supported: {', '.join(sorted(supported))})"
+        )
+    return ext
 
 
 def save(fig: Any, target: Any) -> str | None:
     """Saves ``fig`` (if it was created here) to ``target``; its file name."""
     if fig is None:
         return None
+    figure_format(target, "target")
     path = FsPath(target)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=DPI)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from .. import args
 from .._core import PHPath, PHQuintic, Pose
 from ..cases import CASES, classify, intermediate_heading
 from ..geometry import Circle
@@ -39,6 +40,9 @@ def case_example(letter: str, chord: float = 10.0, radius: float = 1.6) -> tuple
     t = 1/2), so the default path meets it; for an unsafe case the
     intermediate pose has section 4.2's heading and sits on that circle
     where the heading is tangent to it (the side of lower bending energy)."""
+    letter = args.check_choice(letter, "letter", tuple(CASES))
+    chord = args.real(chord, "chord", lo=args.MIN_CHORD, hi=args.MAX_COORD, unit="m")
+    radius = args.distance(radius, "radius", positive=True)
     hs, hf = CASE_HEADINGS[letter]
     start, goal = Pose.from_degrees(0.0, 0.0, hs), Pose.from_degrees(0.0, chord, hf)
     mid = PHQuintic.from_poses(start, goal).point(0.5)

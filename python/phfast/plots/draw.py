@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import args
 from .._core import PHPath, PHQuintic, Pose
 from ..geometry import Circle, as_obstacle
 from .base import GOAL_COLOR, OBSTACLE_COLOR, SAFETY_COLOR, START_COLOR, WAYPOINT_COLOR, pose_str
@@ -58,6 +59,8 @@ def _is_convex(v: np.ndarray) -> bool:
 def rounded_outline(v: np.ndarray, r: float) -> np.ndarray:
     """Exact boundary of a convex polygon ``v`` (n, 2) grown by ``r``: its
     edges pushed out by ``r`` joined by circular arcs about the vertices."""
+    v = args.as_real_array(v, "v", (None, 2), min_len=3)
+    r = args.real(r, "r", lo=-args.MAX_COORD, hi=args.MAX_COORD, unit="m")
     if _signed_area(v) < 0:
         v = v[::-1]
     if r <= 0:
@@ -207,8 +210,16 @@ def draw_path(ax: Any, path: Curve, label: str | None = None, *, joints: bool = 
     return line
 
 
+def _check_curve(path: Any) -> None:
+    if not isinstance(path, (PHPath, PHQuintic)):
+        raise TypeError(f"path must be a PHPath or PHQuintic, got {args.describe(path)}")
+
+
 def offset_points(path: Curve, d: float, n: int = 200) -> np.ndarray:
     """Points of the exact (rational) offset curve of ``path`` at distance ``d``."""
+    _check_curve(path)
+    d = args.real(d, "d", lo=-args.MAX_COORD, hi=args.MAX_COORD, unit="m")
+    n = int(args.check_count(n, "n", 2, maximum=args.MAX_SAMPLES) or 2)
     segs = path.segments if isinstance(path, PHPath) else [path]
     t = np.linspace(0.0, 1.0, n)
     return np.vstack([np.asarray(s.offset(d).point(t)) for s in segs])
@@ -229,6 +240,8 @@ def draw_corridor(ax: Any, path: Curve, d: float, color: str = "tab:blue", label
 def curvature_profile(path: Curve, n: int = _PROFILE_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
     """``(s, kappa)``: signed curvature (1/m) against arc length (m); joints
     of a path are included on both sides (the curvature may jump there)."""
+    _check_curve(path)
+    n = int(args.check_count(n, "n", 2, maximum=args.MAX_SAMPLES) or 2)
     if isinstance(path, PHQuintic):
         t = np.linspace(0.0, 1.0, n)
         return np.asarray(path.arc_length(t)), np.asarray(path.curvature(t))

@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-from .base import case_str, is_axes, needs_matplotlib, new_figure, save
+from .. import args
+from .base import case_str, figure_format, is_axes, needs_matplotlib, new_figure, save
 from .draw import (draw_curvature, draw_endpoints, draw_obstacles, draw_path, draw_waypoints, finish_map, path_label,
                    scene_arrow)
 
@@ -31,6 +32,19 @@ def plot_plan(
     against ``kappa_max`` in a second panel. ``path_or_file`` is an output
     file name or an Axes (then only the map is drawn). The title always
     states the result's feasibility (and its reason when infeasible)."""
+    from ..planning import PlanResult
+
+    if not isinstance(result, PlanResult):
+        raise TypeError(f"result must be a PlanResult, got {args.describe(result)}")
+    obstacles = args.as_obstacles(obstacles)
+    args.distance(d_safe, "d_safe")
+    if kappa_max is not None:
+        args.check_positive(kappa_max, "kappa_max")
+    args.check_flag(profile, "profile")
+    if title is not None and not isinstance(title, str):
+        raise TypeError(f"title must be a string or None, got {args.describe(title)}")
+    if not is_axes(path_or_file):
+        figure_format(path_or_file)
     if is_axes(path_or_file):
         fig, ax, axk = None, path_or_file, None
     else:

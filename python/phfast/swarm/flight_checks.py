@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from .. import _core
 from .._core import PHPath
+from ..errors import InvalidInputError
 from ..geometry import Circle, MovingObstacle, moving_clearance
 from .results import SwarmPlan
 from .timeline import Leg
@@ -150,7 +151,13 @@ def _parked_moving_clearance(ph: _Phase, m: MovingObstacle) -> float:
     """A lower bound (m) of the distance between a parked vehicle and a
     moving obstacle over the phase: at its start, less the obstacle's
     largest displacement in it."""
-    d0 = m.at(ph.ta).distance_to(ph.point)
+    dx, dy = m._position_offset(ph.ta)
+    seen_from = (ph.point[0] - dx, ph.point[1] - dy)  # the point moved instead of the obstacle
+    try:
+        d0 = m.shape.distance_to(seen_from)
+    except InvalidInputError:  # beyond the supported coordinates: a lower bound from the enclosing circle
+        (cx, cy), r = m.shape.enclosing_circle()
+        d0 = max(0.0, math.hypot(seen_from[0] - cx, seen_from[1] - cy) - r)
     return max(0.0, d0 - m.max_speed(ph.tb) * (ph.tb - ph.ta))
 
 

@@ -9,7 +9,9 @@ from typing import cast
 
 import numpy as np
 
+from .. import args
 from .._core import PHPath, PHQuintic
+from ..errors import InvalidInputError
 from ..geometry import Obstacle, Rectangle, moving_clearance
 from ..planning import PlanResult, min_path_clearance, plan
 from ..planning.verify import clear_mask
@@ -31,7 +33,13 @@ def _virtual_obstacles(sc: SwarmScenario, path: PHPath, speed: float, known: lis
         if mc.distance < sc.d_safe:
             (_, r) = m.shape.enclosing_circle()
             pass_time = (2 * (r + sc.d_safe)) / speed
-            extra.append(m.at(mc.time).inflated(m.max_speed(path.length / speed) * pass_time))
+            try:
+                extra.append(m.at(mc.time).inflated(m.max_speed(path.length / speed) * pass_time))
+            except InvalidInputError:
+                # A stand-in beyond the supported scene (a very fast or far
+                # obstacle): none; the exact moving clearance below still
+                # decides the plan's verdict.
+                continue
     return extra
 
 
@@ -97,8 +105,8 @@ def plan_swarm(
     faster on obstacle fields, lanes may cross)."""
     if not isinstance(scenario, SwarmScenario):
         raise TypeError(f"scenario must be a SwarmScenario, got {type(scenario).__name__}")
-    if not isinstance(keep_lanes, bool):
-        raise TypeError(f"keep_lanes must be True or False, got {keep_lanes!r}")
+    keep_lanes = args.check_flag(keep_lanes, "keep_lanes")
+    args.check_callable(progress, "progress")
     first = _plan_swarm(scenario, lanes=keep_lanes)
     if first.feasible or scenario.n < 2 or not keep_lanes:
         return first

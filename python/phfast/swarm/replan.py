@@ -10,7 +10,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from .. import _core
+from .. import args
 from .._core import PHPath, Pose
+from ..errors import InvalidInputError
 from ..geometry import Circle, Obstacle, moving_clearance
 from ..planning import Method, plan
 from ..planning.verify import is_clear, is_separated
@@ -60,6 +62,10 @@ def _replan(
     remaining = swarm.arrival_time - t
     if remaining <= 0:
         return None, "no time left to re-plan"
+    try:
+        args.check_ends(here, goal, ("the current position", "the goal"))
+    except InvalidInputError as e:
+        return None, f"too close to the goal to re-plan ({e})"
     target = leg.speed * remaining
     reasons: list[str] = []  # why each attempt failed, reported together
     # The default planner first, then the other waypoint rules: each gives a
@@ -154,7 +160,10 @@ def _moving_standins(sc: SwarmScenario, new: Leg, here: Pose, goal: Pose) -> lis
             continue
         (_, rd) = seen.shape.enclosing_circle()
         grow = seen.max_speed(new.path.length / new.speed) * 2 * (rd + sc.d_safe) / new.speed
-        stand = seen.at(mc.time).inflated(grow)
+        try:
+            stand = seen.at(mc.time).inflated(grow)
+        except InvalidInputError:  # beyond the supported scene: no stand-in (the exact check decides)
+            continue
         (c, r) = stand.enclosing_circle()
         if r < _room(c, here, goal, sc.d_safe) / 0.9:
             out.append(stand)

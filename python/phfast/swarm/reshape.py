@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _core
+from .. import args
 from .._core import PHPath, PHQuintic, Pose
 from ..geometry import Obstacle
 from ..planning import check_path
@@ -83,10 +84,27 @@ def lengthen_to(
     magnitudes by ``f / ratio`` — with each segment's branch held fixed,
     feasible for the obstacles and ``kappa_max``; None if no scale works
     (e.g. a straight path, whose length no magnitude changes)."""
+    if not isinstance(path, PHPath):
+        raise TypeError(f"path must be a PHPath, got {args.describe(path)}")
+    target = args.distance(target, "target", positive=True)
+    obstacles = args.as_obstacles(obstacles)
+    kappa_max, d_safe = args.check_bounds(kappa_max, d_safe)
+    ratio = args.real(ratio, "ratio", lo=1e-3, hi=1e3)
     if abs(path.length - target) <= LENGTH_TOL * target and ratio == 1.0:
         return path
     segs = _segments_of(path)
     grid = np.geomspace(0.2, 40.0, 64)
+    # Magnitudes the core can build (args.K_RANGE_LIMITS chords): larger
+    # ones would be refused (their end rounding moves), smaller ones vanish.
+    lo_k, hi_k = args.K_RANGE_LIMITS
+    f_lo, f_hi = 0.0, math.inf
+    for sg in segs:
+        chord = sg.start.distance_to(sg.end)
+        for k, r in ((sg.k0, ratio), (sg.k1, 1.0 / ratio)):
+            f_lo, f_hi = max(f_lo, lo_k * chord / (k * r)), min(f_hi, hi_k * chord / (k * r))
+    grid = grid[(grid >= f_lo) & (grid <= f_hi)]
+    if len(grid) < 2:
+        return None
     lens = _lengths(segs, grid * ratio, grid / ratio) - target
     crossings = np.flatnonzero(np.sign(lens[:-1]) * np.sign(lens[1:]) <= 0)
     # Prefer the crossing closest to the current magnitudes (factor 1).

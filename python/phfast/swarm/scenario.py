@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, Union
@@ -13,7 +12,7 @@ import numpy as np
 from .. import args
 from .._core import Pose
 from ..errors import InvalidInputError
-from ..geometry import Circle, MovingObstacle, Obstacle, Polygon, Rectangle
+from ..geometry import Circle, MovingObstacle, Obstacle, Rectangle
 
 __all__ = ["ARRIVAL_MODES", "PosesLike", "SwarmScenario", "formation"]
 
@@ -25,25 +24,7 @@ ARRIVAL_MODES = ("auto", "length", "speed")
 PosesLike = Union[Sequence[Pose], Sequence[Sequence[float]], np.ndarray]
 
 
-def _is_real(v: Any) -> bool:
-    return isinstance(v, (numbers.Real, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
-
-
-def _describe(v: Any) -> str:
-    return f"{type(v).__name__} {v!r}"
-
-
-def _number(v: Any, name: str, what: str) -> float:
-    """A finite real number; booleans are refused (InvalidInputError, as a
-    value that is not a number of the problem), other types are TypeError."""
-    if isinstance(v, (bool, np.bool_)):
-        raise InvalidInputError(f"{name} must be {what}, got the boolean {v!r}")
-    if not _is_real(v):
-        raise TypeError(f"{name} must be {what}, got {_describe(v)}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise InvalidInputError(f"{name} must be {what}, got {x!r}")
-    return x
+_describe = args.describe
 
 
 def _pose(p: Any, name: str) -> Pose:
@@ -54,16 +35,8 @@ def _pose(p: Any, name: str) -> Pose:
 def _poses(value: Any, name: str) -> tuple[Pose, ...]:
     """``starts`` / ``goals`` as a tuple of poses (see :data:`PosesLike`)."""
     if isinstance(value, np.ndarray):
-        if value.dtype == np.bool_ or not (np.issubdtype(value.dtype, np.number) and not np.iscomplexobj(value)):
-            raise TypeError(f"{name} must be a real (N, 3) array of x m, y m, heading rad, got dtype {value.dtype}")
-        if value.ndim != 2 or value.shape[1] != 3:
-            raise InvalidInputError(f"{name} must have shape (N, 3) (x m, y m, heading rad), got {value.shape}")
-        arr = value.astype(float)
-        bad = np.argwhere(~np.isfinite(arr))
-        if len(bad):
-            i = int(bad[0][0])
-            raise InvalidInputError(f"{name}[{i}] must be finite, got {arr[i].tolist()}")
-        return tuple(Pose(float(x), float(y), float(h)) for x, y, h in arr)
+        arr = args.as_real_array(value, name, (None, 3), max_len=args.MAX_VEHICLES)
+        return tuple(_pose((float(x), float(y), float(h)), f"{name}[{i}]") for i, (x, y, h) in enumerate(arr))
     if value is None or isinstance(value, (str, bytes, Pose)) or not isinstance(value, Iterable):
         raise TypeError(
             f"{name} must be a sequence of Pose or (x, y, heading) triples, or an (N, 3) array, got {_describe(value)}"
@@ -72,13 +45,16 @@ def _poses(value: Any, name: str) -> tuple[Pose, ...]:
 
 
 def _obstacles(value: Any, name: str) -> tuple[Obstacle, ...]:
-    if value is None or isinstance(value, (str, bytes, Circle, Rectangle, Polygon)) or not isinstance(value, Iterable):
-        raise TypeError(f"{name} must be a sequence of obstacles, got {_describe(value)}")
     return tuple(args.as_obstacles(value, name))
 
 
 def _moving(value: Any) -> tuple[MovingObstacle, ...]:
-    if value is None or isinstance(value, (str, bytes, MovingObstacle)) or not isinstance(value, Iterable):
+    if (
+        value is None
+        or isinstance(value, (str, bytes, MovingObstacle))
+        or not isinstance(value, Iterable)
+        or (isinstance(value, np.ndarray) and value.ndim != 1)
+    ):
         raise TypeError(f"moving must be a sequence of MovingObstacle, got {_describe(value)}")
     out = []
     for i, m in enumerate(value):
@@ -167,24 +143,22 @@ class SwarmScenario:
         for i, (a, b) in enumerate(zip(s, g)):
             if a.x == b.x and a.y == b.y:
                 raise InvalidInputError(f"goals[{i}] coincides with starts[{i}] at {(a.x, a.y)}: vehicle {i} has nowhere to fly")
+            args.check_ends(a, b, (f"starts[{i}]", f"goals[{i}]"))
+        # Booleans are values of the wrong kind here: InvalidInputError.
+        iie = InvalidInputError
         nums: dict[str, float] = {}
-        for key, v in (("speed", speed), ("v_min", v_min), ("v_max", v_max), ("sensor_range", sensor_range)):
-            nums[key] = _number(v, key, "a finite number > 0")
-            if not nums[key] > 0:
-                raise InvalidInputError(f"{key} must be a finite number > 0, got {v!r}")
+        for key, v in (("speed", speed), ("v_min", v_min), ("v_max", v_max)):
+            nums[key] = args.as_speed(v, key, bool_error=iie)
+        nums["sensor_range"] = args.distance(sensor_range, "sensor_range", positive=True, bool_error=iie)
         for key, v in (("d_safe", d_safe), ("d_sep", d_sep)):
-            nums[key] = _number(v, key, "a finite number >= 0")
-            if not nums[key] >= 0:
-                raise InvalidInputError(f"{key} must be a finite number >= 0, got {v!r}")
+            nums[key] = args.distance(v, key, bool_error=iie)
         if not (nums["v_min"] <= nums["speed"] <= nums["v_max"]):
             raise InvalidInputError(
                 f"speed {speed} must lie in [v_min, v_max] = [{v_min}, {v_max}]"
             )
         k: float | None = None
         if kappa_max is not None:
-            k = _number(kappa_max, "kappa_max", "a finite number > 0 (1/m) or None")
-            if not k > 0:
-                raise InvalidInputError(f"kappa_max must be a finite number > 0 (1/m) or None, got {kappa_max!r}")
+            k = args.real(kappa_max, "kappa_max", lo=0.0, lo_open=True, unit="1/m", bool_error=iie)
         if not isinstance(name, str):
             raise TypeError(f"name must be a string, got {_describe(name)}")
         if not isinstance(arrival, str):
@@ -235,12 +209,6 @@ class SwarmScenario:
         }
 
 
-def _xy(value: Any, name: str) -> tuple[float, float]:
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise TypeError(f"{name} must be an (x, y) pair (m), got {_describe(value)}")
-    return (_number(value[0], f"{name}[0]", "a finite number (m)"), _number(value[1], f"{name}[1]", "a finite number (m)"))
-
-
 def formation(
     base: Sequence[float], target: Sequence[float], n: int, spacing: float, arrival_spacing: float | None = None
 ) -> tuple[tuple[Pose, ...], tuple[Pose, ...]]:
@@ -250,12 +218,25 @@ def formation(
     all headed from base to target."""
     if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InvalidInputError(f"n must be an integer >= 1, got {n!r}")
-    bx, by = _xy(base, "base")
-    tx, ty = _xy(target, "target")
-    sp = _number(spacing, "spacing", "a finite number (m)")
-    arr = sp if arrival_spacing is None else _number(arrival_spacing, "arrival_spacing", "a finite number (m) or None")
+    if n > args.MAX_VEHICLES:
+        raise InvalidInputError(f"n must be <= {args.MAX_VEHICLES} vehicles, got {n!r}")
+    bx, by = args.as_point(base, "base")
+    tx, ty = args.as_point(target, "target")
+    iie = InvalidInputError
+    # A line abreast n wide stays within the supported coordinates.
+    sp = args.real(spacing, "spacing", lo=-args.MAX_COORD, hi=args.MAX_COORD, unit="m", bool_error=iie)
+    arr = sp if arrival_spacing is None else args.real(
+        arrival_spacing, "arrival_spacing", lo=-args.MAX_COORD, hi=args.MAX_COORD, unit="m", bool_error=iie
+    )
     if bx == tx and by == ty:
         raise InvalidInputError(f"base and target coincide at {(bx, by)}: the heading is undefined")
+    args.check_ends(Pose(bx, by, 0.0), Pose(tx, ty, 0.0), ("base", "target"))
+    for key, value, (cx, cy) in (("spacing", sp, (bx, by)), ("arrival_spacing", arr, (tx, ty))):
+        reach = abs(value) * (int(n) - 1) / 2
+        if max(abs(cx), abs(cy)) + reach > args.MAX_COORD:
+            raise InvalidInputError(
+                f"{key} = {value:g} m puts the line of {n} vehicles beyond the supported {args.MAX_COORD:g} m"
+            )
     h = math.atan2(ty - by, tx - bx)
     nx, ny = -math.sin(h), math.cos(h)
     offs = np.arange(int(n)) - (int(n) - 1) / 2

@@ -46,9 +46,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
+from .. import args
 from ..errors import InvalidInputError
 from ..geometry import Obstacle
 from ..planning import min_path_clearance
@@ -59,6 +61,26 @@ from .results import SwarmPlan
 from .timeline import Event, Leg, Timeline, _leg_positions
 
 __all__ = ["simulate"]
+
+
+def sample_step(dt: Any, duration: float, vehicles: int = 1) -> float:
+    """``dt`` (s) checked: finite and > 0, and at most ``args.MAX_SAMPLES``
+    positions (``vehicles`` x ``duration / dt`` samples) before anything is
+    allocated."""
+    if isinstance(dt, (bool, np.bool_)) or not args.is_real(dt):
+        raise InvalidInputError(f"dt must be finite and > 0 (s), got {args.describe(dt)}")
+    step = float(dt)
+    if not (step > 0 and math.isfinite(step)):
+        raise InvalidInputError(f"dt must be finite and > 0, got {dt!r}")
+    if math.isfinite(duration) and duration > 0:
+        samples = (duration / step + 2) * max(1, vehicles)
+        if not samples <= args.MAX_SAMPLES:
+            least = duration * max(1, vehicles) / (args.MAX_SAMPLES - 2 * max(1, vehicles))
+            raise InvalidInputError(
+                f"dt = {step:g} s samples the {duration:.6g} s flight of {vehicles} vehicle(s) at {samples:.4g} "
+                f"positions, more than the limit {args.MAX_SAMPLES:,}: use dt >= {least:.3g} s"
+            )
+    return step
 
 
 def simulate(
@@ -76,10 +98,12 @@ def simulate(
     if not isinstance(swarm, SwarmPlan):
         raise TypeError(f"swarm must be a SwarmPlan (from plan_swarm), got {type(swarm).__name__}")
     sc = swarm.scenario
+    step = sample_step(dt, swarm.arrival_time, sc.n)
+    args.check_flag(replan, "replan")
+    args.check_callable(progress, "progress")
     if not swarm.feasible:
         raise InvalidInputError(f"cannot fly an infeasible plan: {swarm.reason}")
-    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (dt > 0 and math.isfinite(dt)):
-        raise InvalidInputError(f"dt must be finite and > 0, got {dt!r}")
+    dt = step
     T = swarm.arrival_time
     legs = [[Leg(v.path, v.speed, 0.0)] for v in swarm.vehicles]
     known = [list(sc.obstacles) for _ in range(sc.n)]

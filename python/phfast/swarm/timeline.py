@@ -23,6 +23,7 @@ from typing import Any, overload
 import numpy as np
 import numpy.typing as npt
 
+from .. import args
 from .._core import PHPath
 from ..errors import InvalidInputError
 
@@ -63,14 +64,10 @@ class Leg:
     def __post_init__(self) -> None:
         if not isinstance(self.path, PHPath):
             raise TypeError(f"path must be a PHPath, got {type(self.path).__name__}")
-        for name in ("speed", "t0"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
-                raise InvalidInputError(f"{name} must be a finite real number, got {v!r}")
-        if not self.speed > 0:
-            raise InvalidInputError(f"speed must be > 0 (m/s), got {self.speed}")
-        object.__setattr__(self, "speed", float(self.speed))
-        object.__setattr__(self, "t0", float(self.t0))
+        iie = InvalidInputError  # a boolean speed or time is a bad value
+        object.__setattr__(self, "speed", args.as_speed(self.speed, "speed", bool_error=iie))
+        t0 = args.real(self.t0, "t0", lo=-args.MAX_TIME, hi=args.MAX_TIME, unit="s", bool_error=iie)
+        object.__setattr__(self, "t0", t0)
 
     @property
     def length(self) -> float:
@@ -90,11 +87,26 @@ class Leg:
         """Arc length (m) flown at time(s) ``t`` (s), clipped to ``[0,
         length]`` (held at the ends before ``t0`` and after ``t_end``): a
         float for a scalar, an array of ``t``'s shape otherwise."""
-        s = np.clip((np.asarray(t, dtype=float) - self.t0) * self.speed, 0.0, self.path.length)
+        ts = _times(t, "t")
+        s = np.clip((ts - self.t0) * self.speed, 0.0, self.path.length)
         return float(s) if s.ndim == 0 else s
 
     def __repr__(self) -> str:
         return f"Leg({self.length:.4g} m at {self.speed:.4g} m/s, t {self.t0:.4g} -> {self.t_end:.4g} s)"
+
+
+def _times(t: Any, name: str) -> np.ndarray:
+    """Times (s): a real scalar or array (any real dtype), no NaN (+-inf
+    allowed: before take-off / after arrival)."""
+    if isinstance(t, (bool, np.bool_)) or isinstance(t, (str, bytes)) or t is None:
+        raise TypeError(f"{name} must be a real time or array of times (s), got {args.describe(t)}")
+    arr = np.asarray(t) if not isinstance(t, np.ndarray) else t
+    if arr.dtype == np.bool_ or not (np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)):
+        raise TypeError(f"{name} must be a real time or array of times (s), got dtype {arr.dtype}")
+    out = arr.astype(np.float64)
+    if np.isnan(out).any():
+        raise InvalidInputError(f"{name} must not be NaN")
+    return out
 
 
 _Leg = Leg  # the former private name, until every module uses Leg
@@ -158,21 +170,23 @@ class Timeline:
         """Positions (m) of every vehicle at ``times`` (s, a 1-D array or a
         scalar; +-inf give the start / the goal): an ``(n, M, 2)`` array
         (``M = 1`` for a scalar), vectorised per leg."""
-        ts = np.atleast_1d(np.asarray(times, dtype=float))
+        ts = np.atleast_1d(_times(times, "times"))
         if ts.ndim != 1:
             raise InvalidInputError(f"times must be a scalar or 1-D, got shape {ts.shape}")
-        if np.isnan(ts).any():
-            raise InvalidInputError("times must not be NaN")
+        args.check_size(len(ts) * max(1, len(self.legs)), "times", args.MAX_SAMPLES, "positions")
         return np.stack([_leg_positions(legs, ts) for legs in self.legs])
 
     def position(self, vehicle: int, t: float) -> tuple[float, float]:
         """Position (m) of ``vehicle`` at any time ``t`` (s), as
         :meth:`positions_at` gives it."""
+        if isinstance(vehicle, (bool, np.bool_)) or not isinstance(vehicle, (int, np.integer)):
+            raise TypeError(f"vehicle must be a vehicle index (int), got {args.describe(vehicle)}")
         if not -len(self.legs) <= vehicle < len(self.legs):
             raise IndexError(f"vehicle {vehicle} out of range for {len(self.legs)} vehicles")
-        if math.isnan(t):
-            raise InvalidInputError("t must not be NaN")
-        p = _leg_positions(self.legs[vehicle], np.array([float(t)]))[0]
+        ts = _times(t, "t")
+        if ts.ndim != 0:
+            raise InvalidInputError(f"t must be one time (s), got an array of shape {ts.shape}")
+        p = _leg_positions(self.legs[vehicle], ts.reshape(1))[0]
         return (float(p[0]), float(p[1]))
 
     def summary(self) -> dict[str, Any]:
