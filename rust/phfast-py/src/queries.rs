@@ -196,8 +196,9 @@ pub fn separation_matrix<'py>(
             }
         }
     }
-    // In chunks of pairs without the GIL, Ctrl-C checked between them.
-    let res = crate::limits::interruptible(py, "paths", pairs.len(), 256, |r| {
+    // In chunks of pairs without the GIL (each above the parallel threshold),
+    // Ctrl-C checked between them.
+    let res = crate::limits::interruptible(py, "paths", pairs.len(), 8192, |r| {
         batch::collect_all(batch::map_indexed(r.len(), |k| {
             let (i, j) = pairs[r.start + k];
             separation::timed_separation(
