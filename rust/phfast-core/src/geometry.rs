@@ -80,6 +80,12 @@ impl PolygonShape {
                 ));
             }
         }
+        // Subnormal coordinates carry no information at scene scale but break
+        // parry's spatial index (its binning divides by them): read as 0.
+        let flush = |x: f64| if x.abs() < f64::MIN_POSITIVE { 0.0 } else { x };
+        for v in vertices.iter_mut() {
+            *v = C::new(flush(v.re), flush(v.im));
+        }
         let aabb = Aabb::of_points(&vertices);
         let scale = (aabb.max - aabb.min).norm();
         let n = vertices.len();
@@ -102,7 +108,12 @@ impl PolygonShape {
         }
         let pts: Vec<Point<f64>> = vertices.iter().map(|v| Point::new(v.re, v.im)).collect();
         let idx: Vec<[u32; 2]> = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
-        let boundary = Arc::new(Polyline::new(pts, Some(idx)));
+        // parry's index build can still panic on degenerate spreads of
+        // coordinates: refused with a message, never a panic.
+        let boundary = match std::panic::catch_unwind(|| Polyline::new(pts, Some(idx))) {
+            Ok(b) => Arc::new(b),
+            Err(_) => return invalid("polygon's coordinates are too degenerate to index (parry's BVH build failed)"),
+        };
         let hull = crate::clearance::convex_hull(&vertices);
         Ok(PolygonShape { vertices, hull, aabb, boundary })
     }

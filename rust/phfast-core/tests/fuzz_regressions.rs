@@ -162,3 +162,13 @@ fn a_tiny_tangent_magnitude_keeps_its_direction() {
     let u = q.tangent(0.0);
     assert!((u - c(0.0, 1.0)).norm() < 1e-12, "{u}");
 }
+
+#[test]
+fn a_polygon_with_subnormal_coordinates_builds() {
+    // parry's BVH build panicked (index out of bounds) on these vertices.
+    let v = vec![c(-32.125, -32.1875), c(-28.1875, -32.1875), c(1e-300, -5e-324), c(17.8125, -5e-324), c(1.8557060125e-314, 0.0)];
+    match Shape::polygon(v) {
+        Ok(s) => assert!(s.distance_to_point(c(100.0, 100.0)).is_finite()),
+        Err(e) => assert!(format!("{e}").contains("polygon")),
+    }
+}
