@@ -7,6 +7,14 @@ use crate::C;
 /// (non-negative real part; on the negative real axis the sign of the
 /// imaginary part, including a signed zero, picks the root).
 #[inline]
+/// `z` with subnormal components read as 0: they carry no information at
+/// the sizes phfast accepts but break normalisations, root solves and
+/// parry's spatial index.
+pub fn flush_subnormal(z: C) -> C {
+    let flush = |x: f64| if x.abs() < f64::MIN_POSITIVE { 0.0 } else { x };
+    C::new(flush(z.re), flush(z.im))
+}
+
 pub fn sqrt(z: C) -> C {
     let (x, y) = (z.re, z.im);
     if x == 0.0 && y == 0.0 {

@@ -80,11 +80,10 @@ impl PolygonShape {
                 ));
             }
         }
-        // Subnormal coordinates carry no information at scene scale but break
-        // parry's spatial index (its binning divides by them): read as 0.
-        let flush = |x: f64| if x.abs() < f64::MIN_POSITIVE { 0.0 } else { x };
+        // Subnormal coordinates break parry's spatial index (its binning
+        // divides by them): read as 0.
         for v in vertices.iter_mut() {
-            *v = C::new(flush(v.re), flush(v.im));
+            *v = crate::complex::flush_subnormal(*v);
         }
         let aabb = Aabb::of_points(&vertices);
         let scale = (aabb.max - aabb.min).norm();

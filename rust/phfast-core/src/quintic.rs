@@ -60,8 +60,7 @@ pub const MAX_CURVE_SIZE: f64 = 1e102;
 /// accepts (|w|^2 >= MIN_CHORD) but break normalisations and root solves:
 /// they are read as 0.
 fn flush_subnormals(w: [C; 3]) -> [C; 3] {
-    let flush = |x: f64| if x.abs() < f64::MIN_POSITIVE { 0.0 } else { x };
-    w.map(|z| C::new(flush(z.re), flush(z.im)))
+    w.map(complex::flush_subnormal)
 }
 
 /// The smallest curve size, relative to its position, that phfast accepts
