@@ -26,8 +26,11 @@ pub struct RationalOffset {
 
 impl RationalOffset {
     pub fn new(curve: &PlanarPH, d: f64) -> PhResult<RationalOffset> {
-        if !d.is_finite() {
-            return invalid(format!("offset distance must be finite, got {d}"));
+        if !(d.is_finite() && d.abs() <= crate::hermite::MAX_COORD) {
+            return invalid(format!(
+                "offset distance d = {d:e} must be finite and at most {:e} m",
+                crate::hermite::MAX_COORD
+            ));
         }
         if !curve.is_regular() {
             return invalid("the offset of a curve through a stationary point is undefined");

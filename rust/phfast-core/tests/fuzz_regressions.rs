@@ -172,3 +172,10 @@ fn a_polygon_with_subnormal_coordinates_builds() {
         Err(e) => assert!(format!("{e}").contains("polygon")),
     }
 }
+
+#[test]
+fn an_offset_distance_beyond_the_supported_magnitude_is_refused() {
+    // d = f64::MAX gave non-finite offset points.
+    let q = curve(c(1.76e-77, 1e-20), [c(1e-10, 5e-31), c(1.0000000000000002e-10, -1e-30), c(1e-10, 5e-31)]);
+    assert!(RationalOffset::new(&q, f64::MAX).is_err());
+}
