@@ -11,6 +11,7 @@ waypoints is swept join by join until every join holds
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -20,21 +21,50 @@ from ..geometry import Obstacle
 from .chains import Objective, chain_scores, end_curvature, join
 from .verify import G2_RTOL, curvature_jumps
 
-__all__ = ["g2_candidates", "g2_poses", "scored_chains", "MAX_SWEEPS"]
+__all__ = ["Joins", "g2_candidates", "g2_poses", "scored_chains", "MAX_SWEEPS"]
 
 #: Sweeps over the joins of a multi-waypoint path before G2 is declared
 #: unreachable (each join's tuning can disturb its neighbours).
 MAX_SWEEPS = 8
 
 
+@dataclass(frozen=True)
+class Joins:
+    """How a candidate chain ``a -> W -> b`` joins: ``continuity`` "G1" or
+    "G2"; for G2, ``start_curvature`` (1/m) is the curvature the chain must
+    start with when ``a`` ends a segment before it, and ``hold_start=False``
+    lets a chain whose start cannot hold it (it turns the other way) join at
+    W alone, its start's join left to the sweep of the whole path
+    (:func:`g2_poses`), which may turn the pose at ``a`` and so move the
+    segment before it: the fallback, tried only when no chain holds."""
+
+    continuity: str = "G1"
+    start_curvature: float | None = None
+    hold_start: bool = True
+
+    def lenient(self) -> "Joins":
+        """The same joins with the start's curvature left to the sweep."""
+        return Joins(self.continuity, self.start_curvature, False)
+
+    @property
+    def can_relax(self) -> bool:
+        """Whether :meth:`lenient` would admit more chains."""
+        return self.continuity == "G2" and self.start_curvature is not None and self.hold_start
+
+
+G1_JOINS = Joins()
+
+
 def g2_candidates(
-    a: Pose, b: Pose, wps: np.ndarray, kscale: np.ndarray, start_curvature: float | None = None
+    a: Pose, b: Pose, wps: np.ndarray, kscale: np.ndarray, start_curvature: float | None = None,
+    hold_start: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Candidate chains ``a -> W -> b`` (waypoints ``(M, 3)``, tangent
     magnitudes ``(M, 4)`` as multiples of each segment's chord) tuned for
     G2 at W, and for curvature ``start_curvature`` (1/m) at ``a`` when ``a``
-    joins a segment before it: ``(waypoints, kscale, ok)``, rows not ``ok``
-    unchanged."""
+    joins a segment before it (rows whose start cannot hold it are joined
+    at W alone unless ``hold_start``): ``(waypoints, kscale, ok)``, rows
+    not ``ok`` unchanged."""
     if len(wps) == 0:
         return wps, kscale, np.zeros(0, bool)
     c1 = np.hypot(wps[:, 0] - a.x, wps[:, 1] - a.y)
@@ -45,7 +75,7 @@ def g2_candidates(
     idx = np.flatnonzero(ok_w)
     if idx.size:
         heads, mags, good = _core.g2_chains(a, b, wps[idx], kscale[idx] * chords[idx], start_curvature)
-        if start_curvature is not None and not good.all():
+        if start_curvature is not None and not hold_start and not good.all():
             # The start cannot hold its curvature (it turns the other way):
             # join at W alone, and leave the start's join to the sweep of
             # the whole path (g2_poses), which may turn the pose at `a`.
@@ -68,16 +98,15 @@ def scored_chains(
     d_safe: float,
     objective: Objective,
     second_obstacles: Sequence[Obstacle] | None = None,
-    continuity: str = "G1",
-    start_curvature: float | None = None,
+    joins: Joins = G1_JOINS,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`~phfast.planning.chains.chain_scores` of candidate chains,
-    first tuned for G2 when ``continuity="G2"`` (a chain without a G2 join
-    is infeasible, one unit of violation more): ``(waypoints, kscale,
+    first tuned for G2 when ``joins.continuity="G2"`` (a chain without a G2
+    join is infeasible, one unit of violation more): ``(waypoints, kscale,
     feasible, value, violation)``, the waypoints and magnitudes as scored."""
     ok = None
-    if continuity == "G2":
-        wps, kscale, ok = g2_candidates(a, b, wps, kscale, start_curvature)
+    if joins.continuity == "G2":
+        wps, kscale, ok = g2_candidates(a, b, wps, kscale, joins.start_curvature, joins.hold_start)
     feasible, value, violation = chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective,
                                               second_obstacles)
     if ok is not None:

@@ -13,7 +13,7 @@ import numpy as np
 from .._core import Pose
 from ..geometry import Obstacle
 from .chains import Objective
-from .continuity import g2_candidates, scored_chains
+from .continuity import Joins, g2_candidates, scored_chains
 
 __all__ = ["search_waypoint"]
 
@@ -43,8 +43,8 @@ def _candidates(obstacle: Obstacle, d_safe: float, table_heading: float | None) 
     return wps, ks
 
 
-def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, objective, second, continuity,
-            start_curvature, rounds: int = 10) -> Waypoint:
+def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, objective, second, joins: Joins,
+            rounds: int = 10) -> Waypoint:
     """Coordinate pattern search on (x, y, heading, log magnitudes) of a
     feasible waypoint, batch-evaluated, keeping feasibility (and, for G2,
     scoring each point's G2-tuned chain)."""
@@ -54,7 +54,7 @@ def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, obje
 
     def value(xs: np.ndarray) -> np.ndarray:
         return scored_chains(a, b, xs[:, :3], np.exp(xs[:, 3:]), obstacles, kappa_max, d_safe, objective, second,
-                             continuity, start_curvature)[3]
+                             joins)[3]
 
     cur = value(x[None, :])[0]
     for _ in range(rounds):
@@ -72,8 +72,8 @@ def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, obje
         else:
             steps /= 2
     wp, ks = x[None, :3], np.exp(x[None, 3:])
-    if continuity == "G2":  # the chain that was scored: its tuned join
-        wp, ks, _ = g2_candidates(a, b, wp, ks, start_curvature)
+    if joins.continuity == "G2":  # the chain that was scored: its tuned join
+        wp, ks, _ = g2_candidates(a, b, wp, ks, joins.start_curvature, joins.hold_start)
     return (float(wp[0, 0]), float(wp[0, 1]), float(wp[0, 2]), ks[0])
 
 
@@ -86,16 +86,15 @@ def search_waypoint(
     d_safe: float,
     objective: Objective,
     table_heading: float | None,
-    continuity: str = "G1",
-    start_curvature: float | None = None,
+    joins: Joins = Joins(),
 ) -> Waypoint | None:
     """The best feasible waypoint for a -> b around ``obstacle`` (first half
     checked against ``obstacles``, second against ``obstacle``), or None."""
     wps, ks = _candidates(obstacle, d_safe, table_heading)
     wps, ks, feasible, value, _ = scored_chains(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle],
-                                                continuity, start_curvature)
+                                                joins)
     if not feasible.any():
         return None
     j = int(np.argmin(value))
     best = (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j])
-    return _refine(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle], continuity, start_curvature)
+    return _refine(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle], joins)

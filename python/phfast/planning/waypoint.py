@@ -17,7 +17,7 @@ from ..cases import CaseInfo, Mode, classify, intermediate_heading
 from ..geometry import Obstacle
 from .. import args as v
 from .chains import Objective, end_curvature, join
-from .continuity import g2_poses, scored_chains
+from .continuity import Joins, g2_poses, scored_chains
 from .result import PlanResult, make_result
 from .rules import rounds
 from .search import Waypoint, search_waypoint
@@ -38,8 +38,7 @@ _GROWING = (1, 2, 8, 1000)  # rounds evaluated per batch: cheap when the first w
 
 def _process(
     a: Pose, b: Pose, obstacle: Obstacle, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float,
-    rule: str, heading: float | None, objective: Objective, max_iterations: int, continuity: str,
-    start_curvature: float | None,
+    rule: str, heading: float | None, objective: Objective, max_iterations: int, joins: Joins,
 ) -> tuple[Waypoint | None, int, list[Waypoint]]:
     """The iterative process of ``rule``: the first round (of at most
     ``max_iterations``) holding a feasible chain gives the best chain of that
@@ -61,7 +60,7 @@ def _process(
         ks = np.concatenate([k for _, k in batch])
         round_of = np.concatenate([np.full(len(w), used + i) for i, (w, _) in enumerate(batch)])
         wps, ks, feasible, value, violation = scored_chains(a, b, wps, ks, obstacles, kappa_max, d_safe, objective,
-                                                            [obstacle], continuity, start_curvature)
+                                                            [obstacle], joins)
         for r in range(used, used + len(batch)):
             mine = np.flatnonzero(round_of == r)
             ok = mine[feasible[mine]]
@@ -75,17 +74,24 @@ def _process(
 
 def _insert(
     a: Pose, b: Pose, case: CaseInfo, obstacle: Obstacle, obstacles: Sequence[Obstacle], kappa_max: float | None,
-    d_safe: float, rule: str, mode: Mode, objective: Objective, max_iterations: int, continuity: str,
-    start_curvature: float | None = None,
+    d_safe: float, rule: str, mode: Mode, objective: Objective, max_iterations: int, joins: Joins,
 ) -> tuple[Waypoint | None, int, list[Waypoint]]:
+    """A waypoint for ``a -> b`` around ``obstacle`` by ``rule``. For G2 after
+    a waypoint, chains that hold the curvature ``a`` already has come first;
+    only when none is feasible may the start's join be left to the sweep."""
     heading = intermediate_heading(a, b, mode, case)
     if rule == "search":
         table = intermediate_heading(a, b, "paper", case)
-        best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, table, continuity,
-                               start_curvature)
+        best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, table, joins)
+        if best is None and joins.can_relax:
+            best = search_waypoint(a, b, obstacle, obstacles, kappa_max, d_safe, objective, table, joins.lenient())
         return best, 1, [best] if best is not None else []
-    return _process(a, b, obstacle, obstacles, kappa_max, d_safe, rule, heading, objective, max_iterations,
-                    continuity, start_curvature)
+    found = _process(a, b, obstacle, obstacles, kappa_max, d_safe, rule, heading, objective, max_iterations, joins)
+    if found[0] is None and joins.can_relax:
+        again = _process(a, b, obstacle, obstacles, kappa_max, d_safe, rule, heading, objective, max_iterations,
+                         joins.lenient())
+        return again[0], found[1] + again[1], again[2] if again[0] is not None else found[2]
+    return found
 
 
 def _first_violation(path: PHPath, obstacles: Sequence[Obstacle], d_safe: float) -> tuple[int, int] | None:
@@ -175,17 +181,73 @@ def plan_waypoint(
     if blocked is not None:
         return make_result(None, obs, kappa_max, d_safe, "waypoint", case, reason=blocked, rule=rule,
                            continuity=continuity)
-    if rule == "auto":
-        first = _plan(s, g, obs, kappa_max, d_safe, "tangent", mode, objective, max_iterations, max_wp, case,
-                      continuity)
-        if first.feasible:
-            return first
-        second = _plan(s, g, obs, kappa_max, d_safe, "search", mode, objective, max_iterations, max_wp, case,
-                       continuity)
-        if second.feasible:
-            return PlanResult(**{**second.__dict__, "iterations": first.iterations + second.iterations})
+    if continuity == "G1":
+        return _by_rule(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case, "G1")
+    # G2: joined waypoint by waypoint by the rule (for "auto", the cheap
+    # tangent rule), then a G1 plan with a margin made G2, then (for "auto")
+    # the search rule joined waypoint by waypoint.
+    first_rule = "tangent" if rule == "auto" else rule
+    found = _plan(s, g, obs, kappa_max, d_safe, first_rule, mode, objective, max_iterations, max_wp, case, "G2")
+    iterations = found.iterations
+    if found.feasible:
+        return found
+    for attempt in ("margin", "search"):
+        if attempt == "margin":
+            again = _g2_from_g1(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case)
+        elif rule == "auto":
+            again = _plan(s, g, obs, kappa_max, d_safe, "search", mode, objective, max_iterations, max_wp, case, "G2")
+        else:
+            again = None
+        if again is not None:
+            iterations += again.iterations
+            if again.feasible:
+                return PlanResult(**{**again.__dict__, "iterations": iterations})
+    return PlanResult(**{**found.__dict__, "iterations": iterations})
+
+
+def _by_rule(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case, continuity):
+    """The waypoint method by ``rule`` ("auto": tangent, then search)."""
+    if rule != "auto":
+        return _plan(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case, continuity)
+    first = _plan(s, g, obs, kappa_max, d_safe, "tangent", mode, objective, max_iterations, max_wp, case, continuity)
+    if first.feasible:
         return first
-    return _plan(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case, continuity)
+    second = _plan(s, g, obs, kappa_max, d_safe, "search", mode, objective, max_iterations, max_wp, case, continuity)
+    if second.feasible:
+        return PlanResult(**{**second.__dict__, "iterations": first.iterations + second.iterations})
+    return first
+
+
+#: The G2 fallback's margins: G1 plans with ``d_safe`` (or, for
+#: ``d_safe = 0``, a hundredth of the chord) times these, made G2 after.
+G2_MARGINS = (1.25, 1.6, 2.2)
+
+
+def _g2_from_g1(s, g, obs, kappa_max, d_safe, rule, mode, objective, max_iterations, max_wp, case):
+    """The G2 fallback, when joining waypoint by waypoint fails: a G1 plan
+    with a wider margin (:data:`G2_MARGINS`), its joins then tuned to G2
+    (:func:`g2_poses`, which moves the segments a little, into the margin),
+    kept when the tuned path passes the full check with the real
+    ``d_safe`` and ``kappa_max``; None when no margin gives one."""
+    scale = s.distance_to(g)
+    iterations = 0
+    for m in G2_MARGINS:
+        wide = d_safe * m if d_safe > 0 else (m - 1.0) * 0.01 * scale
+        g1 = _by_rule(s, g, obs, kappa_max, wide, rule, mode, objective, max_iterations, max_wp, case, "G1")
+        iterations += g1.iterations
+        if not g1.feasible or g1.path is None:
+            continue
+        poses = [q.start for q in g1.path.segments] + [g]
+        ks = [(abs(q.w[0]) ** 2 / a.distance_to(b), abs(q.w[2]) ** 2 / a.distance_to(b))
+              for q, a, b in zip(g1.path.segments, poses, poses[1:])]
+        tuned = g2_poses(poses, ks)
+        if tuned is None:
+            continue
+        path = join(*tuned)
+        if verdict(path, obs, kappa_max, d_safe, "G2")[0]:
+            return make_result(path, obs, kappa_max, d_safe, "waypoint", case, tuned[0][1:-1], iterations,
+                               [*g1.stages, path], None, rule, "G2")
+    return make_result(None, obs, kappa_max, d_safe, "waypoint", case, (), iterations, (), "no G2 tuning", rule, "G2")
 
 
 def _plan(
@@ -215,11 +277,12 @@ def _plan(
         return make_result(path, obstacles, kappa_max, d_safe, "waypoint", case, wps, iterations, stages, reason, rule,
                            continuity)
 
-    def held(seg: int) -> float | None:
-        """The curvature a chain inserted into segment ``seg`` must start with (G2)."""
+    def held(seg: int) -> Joins:
+        """The joins of a chain inserted into segment ``seg`` (for G2 after a
+        waypoint: the curvature it must start with)."""
         if continuity != "G2" or seg == 0:
-            return None
-        return end_curvature(poses, kscales, seg - 1)
+            return Joins(continuity)
+        return Joins(continuity, end_curvature(poses, kscales, seg - 1))
 
     while True:
         if continuity == "G2" and len(poses) > 3:  # a new waypoint may disturb its neighbours' joins
@@ -250,7 +313,7 @@ def _plan(
                 break
             handled.add((seg, obs_index, "kappa"))
             wp, it, _ = _insert(poses[seg], poses[seg + 1], cases[seg], obstacles[obs_index], obstacles, kappa_max,
-                                d_safe, "search", mode, objective, max_iterations, continuity, held(seg))
+                                d_safe, "search", mode, objective, max_iterations, held(seg))
             iterations += it
             if wp is None:
                 break
@@ -265,7 +328,7 @@ def _plan(
             return result(f"segment {seg} is {cases[seg]}: the paper handles safe cases by curvature manipulation, "
                           "not a waypoint (method='curvature')")
         wp, it, hist = _insert(a, b, cases[seg], obstacles[obs_index], obstacles, kappa_max, d_safe, rule, mode,
-                               objective, max_iterations, continuity, held(seg))
+                               objective, max_iterations, held(seg))
         iterations += it
         stages += [join([a, Pose(h[0], h[1], h[2]), b], [(h[3][0], h[3][1]), (h[3][2], h[3][3])]) for h in hist]
         if wp is None:
