@@ -490,3 +490,36 @@ def own_flown_positions(legs_per_vehicle, times: np.ndarray) -> np.ndarray:
     """(n, M, 2) positions of every vehicle from its flown legs."""
     return np.stack([own_vehicle_positions(legs, times) for legs in legs_per_vehicle])
 
+
+def end_curvature_from_cps(cps: np.ndarray, end: int) -> float:
+    """Signed curvature of a degree-5 Bezier curve at t = 0 or 1 from its
+    control points: (n-1)/n cross(D1, D2) / |D1|^3 with D1, D2 the first two
+    legs at that end (traversed forwards)."""
+    p = np.asarray(cps, dtype=complex)
+    if end == 0:
+        d1, d2 = p[1] - p[0], p[2] - p[1]
+        return float(0.8 * (np.conj(d1) * d2).imag / abs(d1) ** 3)
+    d1, d2 = p[5] - p[4], p[4] - p[3]  # legs into the end
+    return float(0.8 * (np.conj(d2) * d1).imag / abs(d1) ** 3)
+
+
+def fd_end_curvature(seg, end: int, h: float = 1e-3) -> float:
+    """One-sided second-order finite differences of sampled points."""
+    s = 1.0 if end == 0 else -1.0
+    t0 = 0.0 if end == 0 else 1.0
+    p = np.array([complex(*seg.point(t0 + s * k * h)) for k in range(4)])
+    d1 = (-11 * p[0] + 18 * p[1] - 9 * p[2] + 2 * p[3]) / (6 * s * h)
+    d2 = (2 * p[0] - 5 * p[1] + 4 * p[2] - p[3]) / h**2
+    return float((np.conj(d1) * d2).imag / abs(d1) ** 3)
+
+
+def assert_g2_joins(path, kappa_scale: float) -> None:
+    """Independently: the curvature on both sides of every join, from the
+    segments' own control points (agreeing within 1e-9 x ``kappa_scale``)
+    and from finite differences of sampled points."""
+    segs = path.segments
+    for a, b in zip(segs, segs[1:]):
+        left, right = end_curvature_from_cps(ref_cps_of(a), 1), end_curvature_from_cps(ref_cps_of(b), 0)
+        assert abs(left - right) <= 1e-9 * kappa_scale, (left, right)
+        fl, fr = fd_end_curvature(a, 1), fd_end_curvature(b, 0)
+        assert abs(fl - left) <= 1e-3 * kappa_scale and abs(fr - right) <= 1e-3 * kappa_scale, (fl, fr, left)

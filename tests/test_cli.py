@@ -247,7 +247,7 @@ def test_sweep(capsys, tmp_path):
     assert [(float(p["start_deg"]), float(p["goal_deg"])) for p in pairs] == [(s, 30.0) for s in (0, 90, 180, 270)]
     # The waypoint method's numbers match a direct plan of the same pair.
     sc = load_scenario(PAPER).with_headings(90, 30)
-    r = phfast.plan_waypoint(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe)
+    r = phfast.plan_waypoint(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, continuity="G1")  # the sweep's
     assert pairs[1]["feasible_waypoint, auto rule"] == str(r.feasible)
     assert float(pairs[1]["energy_waypoint, auto rule"]) == pytest.approx(r.bending_energy, rel=1e-9)
     capped = r.feasible and r.length <= 1.25 * phfast.free_length(sc.start, sc.goal, sc.kappa_max) * (1 + 1e-9)

@@ -18,38 +18,7 @@ from phfast import _core
 from phfast.experiments import paper_scenario
 from phfast.planning.verify import G2_RTOL, curvature_jump, curvature_jumps
 
-from conftest import ref_cps_of
-
-
-def _end_curvature_from_cps(cps: np.ndarray, end: int) -> float:
-    """Signed curvature of a degree-5 Bezier curve at t = 0 or 1 from its
-    control points: (n-1)/n cross(D1, D2) / |D1|^3 with D1, D2 the first two
-    legs at that end (traversed forwards)."""
-    p = np.asarray(cps, dtype=complex)
-    if end == 0:
-        d1, d2 = p[1] - p[0], p[2] - p[1]
-        return float(0.8 * (np.conj(d1) * d2).imag / abs(d1) ** 3)
-    d1, d2 = p[5] - p[4], p[4] - p[3]  # legs into the end
-    return float(0.8 * (np.conj(d2) * d1).imag / abs(d1) ** 3)
-
-
-def _fd_end_curvature(seg: phfast.PHQuintic, end: int, h: float = 1e-3) -> float:
-    """One-sided second-order finite differences of sampled points."""
-    s = 1.0 if end == 0 else -1.0
-    t0 = 0.0 if end == 0 else 1.0
-    p = np.array([complex(*seg.point(t0 + s * k * h)) for k in range(4)])
-    d1 = (-11 * p[0] + 18 * p[1] - 9 * p[2] + 2 * p[3]) / (6 * s * h)
-    d2 = (2 * p[0] - 5 * p[1] + 4 * p[2] - p[3]) / h**2
-    return float((np.conj(d1) * d2).imag / abs(d1) ** 3)
-
-
-def _check_g2(path: phfast.PHPath, kappa_scale: float) -> None:
-    segs = path.segments
-    for a, b in zip(segs, segs[1:]):
-        left, right = _end_curvature_from_cps(ref_cps_of(a), 1), _end_curvature_from_cps(ref_cps_of(b), 0)
-        assert abs(left - right) <= 1e-9 * kappa_scale, (left, right)
-        fl, fr = _fd_end_curvature(a, 1), _fd_end_curvature(b, 0)
-        assert abs(fl - left) <= 1e-3 * kappa_scale and abs(fr - right) <= 1e-3 * kappa_scale, (fl, fr, left)
+from conftest import assert_g2_joins as _check_g2, end_curvature_from_cps as _end_curvature_from_cps, ref_cps_of
 
 
 def _dense_clearance(path: phfast.PHPath, obstacles) -> float:
@@ -133,11 +102,24 @@ def test_curvature_jumps_are_the_joins_differences():
     assert curvature_jump(s[0]) == 0.0
 
 
-@pytest.mark.parametrize("bad", ["G3", None, 2, "g2"])
+@pytest.mark.parametrize("bad", ["G3", 2, "g2", ""])
 def test_continuity_is_validated(bad):
     sc = paper_scenario()
     with pytest.raises(ValueError, match="continuity"):
         phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, continuity=bad)
+    with pytest.raises(ValueError, match="continuity"):
+        phfast.plan_waypoint(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, continuity=bad)
+
+
+def test_the_default_is_g2_and_the_literal_paper_rule_g1():
+    sc = paper_scenario()
+    a = (sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe)
+    for r in (phfast.plan(*a), phfast.plan(*a, method="waypoint"), phfast.plan_waypoint(*a)):
+        assert r.continuity == "G2" and r.feasible and r.curvature_jump <= G2_RTOL * r.max_curvature
+    paper = phfast.plan_waypoint(*a, rule="paper")
+    assert paper.continuity == "G1" and paper.curvature_jump > 0.1 * paper.max_curvature
+    assert phfast.plan(*a, method="waypoint", rule="paper").continuity == "G1"
+    assert phfast.plan_waypoint(*a, rule="paper", continuity="G2").continuity == "G2"
 
 
 def test_g2_chains_refuses_bad_magnitudes():
@@ -172,3 +154,55 @@ def test_g2_with_an_obstacle_near_the_start():
         return
     _check_g2(r.path, 0.5)
     assert _dense_clearance(r.path, obs) >= 1.0 - 1e-6
+
+
+def _several_obstacles(seed: int):
+    """2-4 circles and rectangles spread along a 30-80 m chord."""
+    rng = np.random.default_rng(seed)
+    length = rng.uniform(30, 80)
+    goal = (length, rng.uniform(-10, 10), rng.uniform(-0.7, 0.7))
+    start = (0.0, 0.0, rng.uniform(-0.7, 0.7))
+    n = int(rng.integers(2, 5))
+    obs = []
+    for j in range(n):
+        f = (j + 1) / (n + 1) + rng.uniform(-0.05, 0.05)
+        c = (goal[0] * f, goal[1] * f + rng.uniform(-2, 2))
+        obs.append(phfast.Circle(c, rng.uniform(1.0, 3.0)) if rng.random() < 0.5 else
+                   phfast.Rectangle(c, rng.uniform(2, 6), rng.uniform(1.5, 4), angle=rng.uniform(0, 3)))
+    return start, goal, obs
+
+
+HARD_SCENES = {
+    "two_obstacles.toml": ((0, 0, math.radians(45)), (40, 30, math.radians(30)),
+                           [phfast.Circle((12, 9), 3), phfast.Rectangle((28, 21), 6, 3, math.radians(-30))], 0.25),
+    # 5, 32, 51, 69, 73, 92: G2 from the wider-margin G1 plan (joining
+    # waypoint by waypoint fails there); 7-12: joined waypoint by waypoint.
+    **{f"several {seed}": (*_several_obstacles(seed), 0.3) for seed in (5, 32, 51, 69, 73, 92, 7, 8, 9, 10, 11, 12)},
+}
+
+
+@pytest.mark.parametrize("name", list(HARD_SCENES))
+def test_several_waypoints_g2_where_g1_is_feasible(name):
+    """Scenes needing two to four waypoints: wherever the G1 waypoint method
+    finds a path, the G2 one does too (found waypoint by waypoint, or from a
+    wider-margin G1 plan tuned to G2), re-verified independently."""
+    start, goal, obs, kappa = HARD_SCENES[name]
+    g1 = phfast.plan(start, goal, obs, kappa, 1.0, "waypoint", continuity="G1")
+    g2 = phfast.plan(start, goal, obs, kappa, 1.0, "waypoint", continuity="G2")
+    if not g1.feasible:
+        pytest.skip("no G1 path either")
+    assert g2.feasible, g2.reason
+    assert len(g2.path.segments) >= 2 or len(g1.path.segments) == 1
+    _check_g2(g2.path, max(g2.max_curvature, 1.0 / g2.length))
+    assert g2.max_curvature <= kappa * (1 + 1e-12)
+    assert _dense_clearance(g2.path, obs) >= 1.0 - 1e-6
+
+
+@pytest.mark.parametrize("seed", [44, 65])
+def test_an_infeasible_g2_plan_says_why(seed):
+    """Two of 200 such scenes where G1 succeeds and G2 does not: the result
+    is G2, infeasible, with a reason; never a G1 path in its place."""
+    start, goal, obs = _several_obstacles(seed)
+    assert phfast.plan(start, goal, obs, 0.3, 1.0, "waypoint", continuity="G1").feasible
+    r = phfast.plan(start, goal, obs, 0.3, 1.0, "waypoint")
+    assert r.continuity == "G2" and not r.feasible and r.reason

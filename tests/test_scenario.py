@@ -106,7 +106,7 @@ def test_module_docstring_format_loads():
     text = "\n".join(line[4:] for line in block.splitlines())
     sc = loads_scenario(text)
     assert sc.name == "paper" and len(sc.obstacles) == 3
-    assert sc.options == {"rule": "tangent", "mode": "paper", "objective": "energy"}
+    assert sc.options == {"rule": "tangent", "mode": "paper", "objective": "energy", "continuity": "G2"}
 
 
 # ---------------------------------------------------------------------------

@@ -36,7 +36,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import angle_diff, ref_bezier, ref_cps_of, ref_w
+from conftest import angle_diff, assert_g2_joins, ref_bezier, ref_cps_of, ref_w
 
 from phfast import (
     Circle,
@@ -284,6 +284,8 @@ def verify_plan(plan: SwarmPlan) -> dict:
     for i, v in enumerate(plan.vehicles):
         assert v.index == i
         assert_g1_path(v.path, sc.starts[i], sc.goals[i], scale)
+        # G2 joins (the swarm's continuity), reshapes included
+        assert_g2_joins(v.path, max(own_max_curvature(v.path), 1.0 / v.path.length))
         L = own_length(v.path)
         assert abs(L - v.path.length) <= 1e-12 * L
         lengths.append(L)

@@ -182,7 +182,7 @@ def test_without_the_lane_preference_the_order_changes():
     order on their own): the preference is what keeps the order."""
     from phfast.swarm import plan as swarm_plan
 
-    sc = swarm_scenes.transit(5, 25, 9)
+    sc = swarm_scenes.transit(6, 30, 22)  # G2 plans (the swarm's default); with G1 joins, transit(5, 25, 9)
     p = swarm_plan._plan_swarm(sc, lanes=False)
     assert p.feasible, p.reason
     assert lateral_order_changes(p) > 0

@@ -281,6 +281,7 @@ def _summary_text(sc, src: str, requested: str, r, seconds: float) -> str:
         f"goal        ({g.x:g}, {g.y:g}) heading {g.heading_degrees:g} deg",
         f"limits      kappa_max {kmax}, d_safe {sc.d_safe:g} m, {len(sc.obstacles)} obstacle(s)",
         f"method      {r.method}" + (f" (chosen by {requested})" if requested != r.method else ""),
+        f"continuity  {r.continuity}" + (f", largest curvature jump {r.curvature_jump:.3g} 1/m" if r.path else ""),
         f"feasible    {'yes' if r.feasible else 'NO'}",
         f"reason      {r.reason or '-'}",
         f"case        {r.case.letter}{chr(39) if r.case.inverted else ''}",

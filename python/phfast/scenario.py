@@ -12,6 +12,7 @@ Format (units: metres, degrees, 1/m)::
     rule = "tangent"        # optional, waypoint method: "auto" | "paper" | "tangent" | "search"
     mode = "paper"          # optional, case frame: "paper" | "chord"
     objective = "energy"    # optional, waypoint search: "energy" | "length"
+    continuity = "G2"       # optional, waypoint joins: "G2" (default, curvature too) | "G1" (the paper's)
     kappa_max = 0.2         # optional, curvature bound (1/m, > 0); absent: no bound
     d_safe = 1.0            # optional, safety distance (m, >= 0); default 0
 
@@ -71,14 +72,15 @@ from .errors import InvalidInputError
 from .experiments import Scenario
 from .geometry import Circle, Obstacle, Polygon, Rectangle
 
-__all__ = ["ScenarioError", "load_scenario", "loads_scenario", "METHODS", "RULES", "MODES", "OBJECTIVES"]
+__all__ = ["ScenarioError", "load_scenario", "loads_scenario", "METHODS", "RULES", "MODES", "OBJECTIVES", "CONTINUITIES"]
 
 METHODS = ("auto", "direct", "curvature", "waypoint")
 RULES = ("auto", "paper", "tangent", "search")
 MODES = ("paper", "chord")
 OBJECTIVES = ("energy", "length")
+CONTINUITIES = ("G2", "G1")
 
-_TOP_KEYS = ("name", "method", "rule", "mode", "objective", "kappa_max", "d_safe", "start", "goal", "obstacles")
+_TOP_KEYS = ("name", "method", "rule", "mode", "objective", "continuity", "kappa_max", "d_safe", "start", "goal", "obstacles")
 _POSE_KEYS = ("x", "y", "heading_deg")
 _OBSTACLE_KEYS = {
     "circle": ("type", "center", "radius"),
@@ -314,7 +316,7 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> Scenario:
         raise c.fail("name", f"must be a string, got {_describe(name)}")
     method = c.choice(doc, "method", METHODS, "auto")
     options: dict[str, Any] = {}
-    for key, choices in (("rule", RULES), ("mode", MODES), ("objective", OBJECTIVES)):
+    for key, choices in (("rule", RULES), ("mode", MODES), ("objective", OBJECTIVES), ("continuity", CONTINUITIES)):
         v = c.choice(doc, key, choices, None)
         if v is not None:
             options[key] = v

@@ -43,7 +43,7 @@ METHODS: dict[str, dict[str, Any]] = {
     "waypoint, search": {"method": "waypoint", "rule": "search", "continuity": "G1"},
     "plan() default (auto)": {"method": "auto"},
     "waypoint, tangent rule, G2": {"method": "waypoint", "rule": "tangent", "continuity": "G2"},
-    "plan() auto, G2": {"method": "auto", "continuity": "G2"},
+    "plan() auto, G1": {"method": "auto", "continuity": "G1"},
 }
 
 

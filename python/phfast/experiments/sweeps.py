@@ -31,10 +31,12 @@ Progress = Callable[[int, int], None]
 #: The methods of a sweep: label -> planner arguments. The baseline is
 #: solved for the *shortest* feasible curve: feasibility at any length does
 #: not depend on the objective, and the shortest decides the capped one.
+#: The waypoint methods join with G1, as the paper's do (the paper's claims
+#: are about G1 paths); G2 over the same pairs is the continuity study's.
 SWEEP_METHODS: dict[str, dict[str, Any]] = {
     "baseline": {"method": "curvature", "objective": "length", "tol": 1e-2, "explain": False},
-    "paper rule": {"method": "waypoint", "rule": "paper"},
-    "waypoint, auto rule": {"method": "waypoint", "rule": "auto"},
+    "paper rule": {"method": "waypoint", "rule": "paper", "continuity": "G1"},
+    "waypoint, auto rule": {"method": "waypoint", "rule": "auto", "continuity": "G1"},
 }
 
 #: A derived column: the paper's procedure, curvature manipulation for the

@@ -12,7 +12,7 @@ from ..cases import classify
 from ..errors import InvalidInputError
 from .baseline import check_length_ratio, check_tol, plan_curvature
 from .result import PlanResult, make_result
-from .verify import CONTINUITIES, blocked_end
+from .verify import blocked_end, default_continuity
 from .waypoint import RULES, plan_waypoint
 
 __all__ = ["Method", "METHODS", "plan"]
@@ -42,7 +42,7 @@ def check_options(options: dict[str, Any]) -> None:
         if key not in _WAYPOINT_OPTIONS + _CURVATURE_OPTIONS + ("continuity",):
             raise TypeError(f"plan() got an unexpected option {key!r}")
         if key == "continuity":
-            v.check_choice(val, "continuity", CONTINUITIES)
+            default_continuity(val, None)
         elif key == "rule" and val is not None:
             v.check_choice(val, "rule", RULES)
         elif key == "mode":
@@ -77,7 +77,7 @@ def plan(
     d_safe: float = 0.0,
     method: Method = "auto",
     *,
-    continuity: str = "G1",
+    continuity: str | None = None,
     **options: Any,
 ) -> PlanResult:
     """Plans a PH path from ``start`` to ``goal`` (poses in metres and
@@ -98,17 +98,21 @@ def plan(
     search costs ten to a hundred times more. Shortest, not least energy: the baseline's
     least-energy curve is often a loop many chords long.
 
-    ``continuity``: ``"G1"`` (default), the paper's tangent-continuous
-    joins, or ``"G2"``: waypoint paths with curvature-continuous joins too
-    (see :func:`plan_waypoint`; a single quintic is G2 already)."""
+    ``continuity``: ``"G2"`` (the default, ``None``, except for the
+    paper's literal ``rule="paper"``, which keeps the paper's G1): waypoint
+    paths with curvature-continuous joins too, which a fixed-wing autopilot
+    can fly without a bank-angle step (see :func:`plan_waypoint`; a single
+    quintic is G2 already), or ``"G1"``, the paper's tangent-continuous
+    joins. An infeasible G2 plan says why; it never falls back to G1
+    silently."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     v.check_ends(s, g)
     kappa_max, d_safe = v.check_bounds(kappa_max, d_safe)
     if not isinstance(method, str) or method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
     obs = v.as_obstacles(obstacles)
-    v.check_choice(continuity, "continuity", CONTINUITIES)
     check_options(options)
+    continuity = default_continuity(continuity, options.get("rule"))
     mode = options.get("mode", "paper")
     case = classify(s, g, mode)
     wp_opts = {**{k: val for k, val in options.items() if k in _WAYPOINT_OPTIONS}, "continuity": continuity}

@@ -40,6 +40,7 @@ __all__ = [
     "KAPPA_RTOL",
     "G2_RTOL",
     "CONTINUITIES",
+    "default_continuity",
     "curvature_jumps",
     "curvature_jump",
     "is_clear",
@@ -58,6 +59,15 @@ KAPPA_RTOL = 1e-12
 G2_RTOL = 1e-9
 #: ``"G1"``: tangent-continuous joins (the paper); ``"G2"``: also the curvature.
 CONTINUITIES = ("G1", "G2")
+
+
+def default_continuity(continuity: str | None, rule: str | None) -> str:
+    """The join continuity asked for, ``None`` resolved: G2, except for the
+    paper's literal rule (``rule="paper"``), whose procedure is G1."""
+    if continuity is None:
+        return "G1" if rule == "paper" else "G2"
+    args.check_choice(continuity, "continuity", CONTINUITIES)
+    return continuity
 
 
 def curvature_jumps(path: PHPath) -> np.ndarray:

@@ -21,7 +21,7 @@ from .continuity import Joins, g2_poses, scored_chains
 from .result import PlanResult, make_result
 from .rules import rounds
 from .search import Waypoint, search_waypoint
-from .verify import CONTINUITIES, blocked_end, verdict
+from .verify import blocked_end, default_continuity, verdict
 
 __all__ = ["RULES", "DEFAULT_RULE", "Rule", "plan_waypoint"]
 
@@ -134,7 +134,6 @@ def _validate(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, 
     v.check_choice(rule, "rule", RULES)
     v.check_choice(mode, "mode", ("paper", "chord"))
     v.check_choice(objective, "objective", ("energy", "length"))
-    v.check_choice(continuity, "continuity", CONTINUITIES)
     it = v.check_count(max_iterations, "max_iterations", 0)
     nw = v.check_count(max_waypoints, "max_waypoints", 0, allow_none=True)
     if case is not None and not isinstance(case, CaseInfo):
@@ -155,7 +154,7 @@ def plan_waypoint(
     max_iterations: int = 200,
     max_waypoints: int | None = None,
     case: CaseInfo | None = None,
-    continuity: str = "G1",
+    continuity: str | None = None,
 ) -> PlanResult:
     """The waypoint method: one intermediate pose per blocking obstacle
     (the first obstacle the path meets, then the next), two PH quintics
@@ -166,12 +165,15 @@ def plan_waypoint(
     :mod:`~phfast.planning.rules`). ``max_iterations`` bounds the rounds of
     the iterative process per waypoint; ``max_waypoints`` (default twice the
     obstacles) the waypoints. ``case``: the pair's case when the caller has
-    classified it already. ``continuity``: ``"G1"`` (default, the paper:
-    tangent-continuous joins) or ``"G2"`` (also curvature-continuous: each
-    join tuned by a tangent magnitude or the waypoint's heading; a plan
+    classified it already. ``continuity``: ``"G2"`` (the default,
+    ``None``, as :func:`~phfast.planning.plan`: also curvature-continuous,
+    each join tuned by a tangent magnitude or the waypoint's heading; a plan
     whose joins cannot be made G2 is infeasible with that reason, never
-    silently G1)."""
+    silently G1) or ``"G1"`` (the paper: tangent-continuous joins; the
+    default of ``rule="paper"``, the paper's literal procedure)."""
     rule = DEFAULT_RULE if rule is None else rule
+    v.check_choice(rule, "rule", RULES)
+    continuity = default_continuity(continuity, rule)
     s, g, obs, kappa_max, d_safe, max_iterations, max_wp = _validate(
         start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints, case,
         continuity

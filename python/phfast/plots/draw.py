@@ -293,9 +293,10 @@ def curvature_profile(path: Curve, n: int = _PROFILE_SAMPLES) -> tuple[np.ndarra
     bps = np.asarray(path.breakpoints, dtype=float)
     per = max(8, n // max(1, len(bps) - 1))
     s_parts, k_parts = [], []
-    for seg, s0 in zip(path.segments, bps[:-1]):
+    for seg, s0, s1 in zip(path.segments, bps[:-1], bps[1:]):
         t = np.linspace(0.0, 1.0, per)
-        s_parts.append(s0 + np.asarray(seg.arc_length(t)))
+        # Clipped to the next breakpoint: s0 + L_seg may round one ulp past it.
+        s_parts.append(np.minimum(s0 + np.asarray(seg.arc_length(t)), s1))
         k_parts.append(np.asarray(seg.curvature(t)))
     return np.concatenate(s_parts), np.concatenate(k_parts)
 

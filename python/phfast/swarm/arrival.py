@@ -23,7 +23,7 @@ import numpy as np
 from .._core import PHPath
 from ..geometry import Obstacle
 from .reshape import LENGTH_TOL, lengthen_to
-from .scenario import SwarmScenario
+from .scenario import SWARM_CONTINUITY, SwarmScenario
 
 __all__ = ["ARRIVALS", "assign_arrival"]
 
@@ -50,7 +50,7 @@ def assign_arrival(
     for i, p in enumerate(paths):
         need = sc.v_min * arrival
         if p.length < need * (1 - LENGTH_TOL):
-            q = lengthen_to(p, need, list(known[i]), sc.kappa_max, sc.d_safe)
+            q = lengthen_to(p, need, list(known[i]), sc.kappa_max, sc.d_safe, continuity=SWARM_CONTINUITY)
             if q is None:
                 return (f"no common arrival time within [v_min, v_max]: vehicle {i}'s path ({p.length:.6g} m) "
                         f"is too short to arrive at {arrival:.6g} s at v_min and cannot be lengthened to {need:.6g} m")
@@ -67,7 +67,7 @@ def _equal_lengths(sc: SwarmScenario, paths: Sequence[PHPath], known, repairs: l
     for i, p in enumerate(paths):
         if abs(p.length - target) <= LENGTH_TOL * target:
             continue
-        q = lengthen_to(p, target, list(known[i]), sc.kappa_max, sc.d_safe)
+        q = lengthen_to(p, target, list(known[i]), sc.kappa_max, sc.d_safe, continuity=SWARM_CONTINUITY)
         if q is not None:
             paths[i] = q
             repairs.append(f"vehicle {i}: lengthened {p.length:.6g} m -> {target:.6g} m")

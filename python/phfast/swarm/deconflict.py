@@ -42,7 +42,7 @@ def _reshapes(
     paths re-planned with the other waypoint rules, and around ``avoid`` (a
     stand-in for the conflicting neighbour), lengthened to the same length."""
     for ratio in (0.6, 1.6, 0.4, 2.5, 0.8, 1.25):
-        q = lengthen_to(path, path.length, known, sc.kappa_max, sc.d_safe, ratio=ratio)
+        q = lengthen_to(path, path.length, known, sc.kappa_max, sc.d_safe, ratio=ratio, continuity=SWARM_CONTINUITY)
         if q is not None:
             yield f"reshaped (ratio {ratio})", q
     attempts = [(rule, known) for rule in ("search", "extended", "tangent")]
@@ -52,7 +52,7 @@ def _reshapes(
         r = plan(sc.starts[v], sc.goals[v], obs, sc.kappa_max, sc.d_safe, "waypoint", rule=rule,
                  continuity=SWARM_CONTINUITY)
         if r.feasible and r.path is not None and r.path.length <= path.length:
-            q = lengthen_to(r.path, path.length, known, sc.kappa_max, sc.d_safe)
+            q = lengthen_to(r.path, path.length, known, sc.kappa_max, sc.d_safe, continuity=SWARM_CONTINUITY)
             if q is not None:
                 what = "re-planned around the neighbour" if obs is not known else f"re-planned ({rule} rule)"
                 yield what, q

@@ -89,7 +89,7 @@ def _replan(
             candidates: list[tuple[PHPath, float]] = []
             if r.path.length <= target:
                 for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
-                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio)
+                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio, continuity=SWARM_CONTINUITY)
                     if q is not None:
                         candidates.append((q, leg.speed))
             v = r.path.length / remaining

@@ -1,6 +1,7 @@
 """Reshaping a path with its Hermite branches held fixed: lengthening it
 to a target length by its tangent magnitudes (the paper's group's way to
-equal lengths)."""
+equal lengths). A G2 path's joins are re-tuned after every scaling
+(:func:`phfast.planning.continuity.g2_poses`), so it stays G2."""
 
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ from .. import args
 from .._core import PHPath, PHQuintic, Pose
 from ..geometry import Obstacle
 from ..planning import check_path
+from ..planning.chains import join
+from ..planning.continuity import g2_poses
+from ..planning.verify import CONTINUITIES
 
 __all__ = ["LENGTH_TOL", "lengthen_to"]
 
@@ -71,6 +75,28 @@ def _lengths(segs: Sequence[_Segment], f0: np.ndarray, f1: np.ndarray) -> np.nda
     return total
 
 
+class _G2Shape:
+    """A G2 path's poses and magnitudes (multiples of each chord): the path
+    scaled by ``(f0, f1)`` with its joins re-tuned, or None where they
+    cannot be (the re-tuning may turn a waypoint's heading)."""
+
+    def __init__(self, segs: Sequence[_Segment]) -> None:
+        self.poses = [s.start for s in segs] + [segs[-1].end]
+        self.ks = [(s.k0 / s.start.distance_to(s.end), s.k1 / s.start.distance_to(s.end)) for s in segs]
+
+    def build(self, f0: float, f1: float) -> PHPath | None:
+        tuned = g2_poses(self.poses, [(a * f0, b * f1) for a, b in self.ks])
+        return None if tuned is None else join(*tuned)
+
+    def lengths(self, f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
+        out = np.full(len(f0), np.nan)
+        for i, (a, b) in enumerate(zip(f0, f1)):
+            p = self.build(float(a), float(b))
+            if p is not None:
+                out[i] = p.length
+        return out
+
+
 def lengthen_to(
     path: PHPath,
     target: float,
@@ -78,21 +104,31 @@ def lengthen_to(
     kappa_max: float | None,
     d_safe: float,
     ratio: float = 1.0,
+    continuity: str = "G1",
 ) -> PHPath | None:
     """The path reshaped to length ``target`` (m, to a relative 1e-9) by
     scaling its tangent magnitudes — start magnitudes by ``f * ratio``, end
     magnitudes by ``f / ratio`` — with each segment's branch held fixed,
     feasible for the obstacles and ``kappa_max``; None if no scale works
-    (e.g. a straight path, whose length no magnitude changes)."""
+    (e.g. a straight path, whose length no magnitude changes). With
+    ``continuity="G2"`` the joins of every scaled path are re-tuned to
+    G2 (a magnitude or a waypoint heading each), and the result is checked
+    as G2."""
     if not isinstance(path, PHPath):
         raise TypeError(f"path must be a PHPath, got {args.describe(path)}")
     target = args.distance(target, "target", positive=True)
     obstacles = args.as_obstacles(obstacles)
     kappa_max, d_safe = args.check_bounds(kappa_max, d_safe)
     ratio = args.real(ratio, "ratio", lo=1e-3, hi=1e3)
+    args.check_choice(continuity, "continuity", CONTINUITIES)
     if abs(path.length - target) <= LENGTH_TOL * target and ratio == 1.0:
         return path
     segs = _segments_of(path)
+    g2 = _G2Shape(segs) if continuity == "G2" and len(segs) > 1 else None
+
+    def lengths(f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
+        return g2.lengths(f0, f1) if g2 is not None else _lengths(segs, f0, f1)
+
     grid = np.geomspace(0.2, 40.0, 64)
     # Magnitudes the core can build (args.K_RANGE_LIMITS chords): larger
     # ones would be refused (their end rounding moves), smaller ones vanish.
@@ -105,8 +141,9 @@ def lengthen_to(
     grid = grid[(grid >= f_lo) & (grid <= f_hi)]
     if len(grid) < 2:
         return None
-    lens = _lengths(segs, grid * ratio, grid / ratio) - target
-    crossings = np.flatnonzero(np.sign(lens[:-1]) * np.sign(lens[1:]) <= 0)
+    lens = lengths(grid * ratio, grid / ratio) - target
+    with np.errstate(invalid="ignore"):  # NaN: no G2 tuning at that scale
+        crossings = np.flatnonzero(np.sign(lens[:-1]) * np.sign(lens[1:]) <= 0)
     # Prefer the crossing closest to the current magnitudes (factor 1).
     for i in sorted(crossings, key=lambda i: abs(math.log(grid[i]))):
         lo, hi, flo, fhi = grid[i], grid[i + 1], lens[i], lens[i + 1]
@@ -117,8 +154,8 @@ def lengthen_to(
             if not (math.log(lo) < x < math.log(hi)):
                 x = 0.5 * (math.log(lo) + math.log(hi))
             f = math.exp(x)
-            fm = float(_lengths(segs, np.array([f * ratio]), np.array([f / ratio]))[0] - target)
-            if abs(fm) <= 0.25 * LENGTH_TOL * target or hi / lo - 1 < 1e-15:
+            fm = float(lengths(np.array([f * ratio]), np.array([f / ratio]))[0] - target)
+            if not math.isfinite(fm) or abs(fm) <= 0.25 * LENGTH_TOL * target or hi / lo - 1 < 1e-15:
                 break
             if (fm < 0) == (flo < 0):
                 lo, flo = f, fm
@@ -126,10 +163,10 @@ def lengthen_to(
             else:
                 hi, fhi = f, fm
                 flo *= 0.5
-        cand = _build(segs, f * ratio, f / ratio)
-        if abs(cand.length - target) > LENGTH_TOL * target:
+        cand = g2.build(f * ratio, f / ratio) if g2 is not None else _build(segs, f * ratio, f / ratio)
+        if cand is None or abs(cand.length - target) > LENGTH_TOL * target:
             continue
-        ok, _, _ = check_path(cand, obstacles, kappa_max, d_safe)
+        ok, _, _ = check_path(cand, obstacles, kappa_max, d_safe, continuity)
         if ok:
             return cand
     return None

@@ -14,11 +14,11 @@ from .._core import Pose
 from ..errors import InvalidInputError
 from ..geometry import Circle, MovingObstacle, Obstacle, Rectangle
 
-#: The join continuity of the swarm's paths: G1. The same-length reshapes
-#: that synchronise arrival (:mod:`.reshape`) scale each segment's tangent
-#: magnitudes, which keeps G1 joins but not G2 ones; until they re-tune the
-#: joins, the swarm plans G1 explicitly rather than lose G2 silently.
-SWARM_CONTINUITY = "G1"
+#: The join continuity of the swarm's paths: G2, as :func:`phfast.plan`'s
+#: default. The same-length reshapes that synchronise arrival
+#: (:mod:`.reshape`) scale each segment's tangent magnitudes and then
+#: re-tune the joins, so they keep G2; every check is a G2 check.
+SWARM_CONTINUITY = "G2"
 
 __all__ = ["ARRIVAL_MODES", "PosesLike", "SwarmScenario", "formation"]
 
