@@ -58,8 +58,12 @@ impl Closure {
         let n = x.len();
         match *self {
             Closure::Open { start, end } => {
+                // One unknown: no second-nearest one (the index saturates, unused).
                 let far = |i: usize| if n > 1 { x[i] } else { C::new(0.0, 0.0) };
-                (start.c + x[0] * start.near + far(1) * start.far, end.c + x[n - 1] * end.near + far(n - 2) * end.far)
+                (
+                    start.c + x[0] * start.near + far(1) * start.far,
+                    end.c + x[n - 1] * end.near + far(n.saturating_sub(2)) * end.far,
+                )
             }
             Closure::Periodic { eta } => (x[n - 1] * eta, x[0] * eta),
         }
