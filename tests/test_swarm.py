@@ -36,7 +36,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import angle_diff, assert_g2_joins, ref_bezier, ref_cps_of, ref_w
+from conftest import angle_diff, assert_g2_joins, end_curvature_from_cps, ref_bezier, ref_cps_of, ref_w
 
 from phfast import (
     Circle,
@@ -572,6 +572,10 @@ def popup_scenarios():
     yield "curved", curved_three(popups=(Circle((0, 300), 4),), sensor_range=30.0), 1
 
 
+#: Re-plan switches seen by verify_flight: G2 (curvature held) and G1 (stepped).
+FLIGHT_SWITCHES = {"G1": 0, "G2": 0}
+
+
 def verify_flight(p: SwarmPlan, tl: Timeline) -> dict:
     """All the independent checks of a flown Timeline."""
     sc = p.scenario
@@ -604,12 +608,24 @@ def verify_flight(p: SwarmPlan, tl: Timeline) -> dict:
             assert abs(p_old - p_new) <= G1_TOL, (i, abs(p_old - p_new))
             assert angle_diff(h_old, h_new) <= G1_TOL, (i, angle_diff(h_old, h_new))
             assert np.allclose(ev.position, (p_new.real, p_new.imag), atol=1e-9)
+            # G2 at the switch (own control points): the new leg starts with
+            # the curvature flown, unless the event says it steps (no path held it)
+            k_old = end_curvature_from_cps(ref_cps_of(old.path.segments[-1]), 1)
+            k_new = end_curvature_from_cps(ref_cps_of(new.path.segments[0]), 0)
+            kscale = max(sc.kappa_max or 0.0, own_max_curvature(new.path), 1.0 / new.path.length)
+            if "steps by" in ev.detail:
+                FLIGHT_SWITCHES["G1"] += 1
+                assert abs(k_new - k_old) > 1e-9 * kscale
+            else:
+                FLIGHT_SWITCHES["G2"] += 1
+                assert abs(k_new - k_old) <= 1e-9 * kscale, (i, k_old, k_new)
             assert any(e.kind == "detected" and e.vehicle == i and e.time == pytest.approx(ev.time, abs=1e-12) for e in tl.events)
         for k, leg in enumerate(legs[1:]):
             # each new leg: G1 inside, ends at the goal, in bounds, curvature
             end = Pose(*sc.goals[i]) if k == len(legs) - 2 else Pose(*legs[k + 2].path.start)
             p0, h0 = start_pose_of(leg.path)
             assert_g1_path(leg.path, Pose(p0.real, p0.imag, h0), end, 400.0)
+            assert_g2_joins(leg.path, max(own_max_curvature(leg.path), 1.0 / leg.path.length))
             assert sc.v_min <= leg.speed <= sc.v_max
             if sc.kappa_max is not None:
                 assert own_max_curvature(leg.path) <= sc.kappa_max * (1 + KAPPA_REL)
@@ -942,3 +958,22 @@ def test_simulate_bad_dt_and_infeasible_plan():
     assert not bad.feasible
     with pytest.raises(InvalidInputError, match="infeasible"):
         simulate(bad)
+
+
+
+@pytest.mark.parametrize("sensor, held", [(60.0, True), (80.0, True), (30.0, False), (45.0, False)])
+def test_replan_holds_the_vehicle_curvature_given_room(sensor, held):
+    """A vehicle flying straight (kappa 0) re-plans around a pop-up: with
+    60 m of warning or more the new path starts straight too (G2 at the
+    switch: no bank-angle step); with 30-45 m no path within kappa_max
+    holds it, and the event says by how much the curvature steps (never a
+    silent G1). verify_flight checks both against our own control points."""
+    sc = straight_three(popups=(Circle((0, 250), 5),), sensor_range=sensor)
+    p = plan_swarm(sc)
+    tl = simulate(p)
+    assert tl.feasible, tl.reason
+    (ev,) = [e for e in tl.events if e.kind == "replanned"]
+    assert ("steps by" not in ev.detail) == held, ev.detail
+    before = dict(FLIGHT_SWITCHES)
+    verify_flight(p, tl)
+    assert FLIGHT_SWITCHES["G2" if held else "G1"] == before["G2" if held else "G1"] + 1

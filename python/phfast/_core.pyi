@@ -198,6 +198,17 @@ def g2_chains(
     keep their input."""
     ...
 
+def hold_start_curvature(
+    start: Pose | Sequence[float], goal: Pose | Sequence[float], k0: _Real, k1: _Real, target: _Real
+) -> tuple[float, float] | None:
+    """The tangent magnitudes ``(k0, k1)`` (m) of the quintic start -> goal
+    that starts with signed curvature ``target`` (1/m): its start magnitude
+    tuned, or, when none reaches it (its sign is the geometry's; a straight
+    start, 0, is reached by none), its end magnitude solved for in closed
+    form; each within a factor 16, the curve the one ``PHQuintic.from_poses``
+    returns. None when neither exists."""
+    ...
+
 def pose_pair_grid_scores(
     start: Pose | Sequence[float],
     goal: Pose | Sequence[float],

@@ -6,13 +6,16 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any, Literal
 
+import numpy as np
+
 from .. import args as v
 from .._core import PHPath, PHQuintic, Pose
 from ..cases import classify
 from ..errors import InvalidInputError
 from .baseline import check_length_ratio, check_tol, plan_curvature
 from .result import PlanResult, make_result
-from .verify import blocked_end, default_continuity
+from .continuity import held_start
+from .verify import blocked_end, check_start_curvature, default_continuity, kappa_mask
 from .waypoint import RULES, plan_waypoint
 
 __all__ = ["Method", "METHODS", "plan"]
@@ -78,6 +81,7 @@ def plan(
     method: Method = "auto",
     *,
     continuity: str | None = None,
+    start_curvature: float | None = None,
     **options: Any,
 ) -> PlanResult:
     """Plans a PH path from ``start`` to ``goal`` (poses in metres and
@@ -104,7 +108,10 @@ def plan(
     can fly without a bank-angle step (see :func:`plan_waypoint`; a single
     quintic is G2 already), or ``"G1"``, the paper's tangent-continuous
     joins. An infeasible G2 plan says why; it never falls back to G1
-    silently."""
+    silently. ``start_curvature`` (1/m, signed, left turns positive; G2
+    only): the curvature the path must start with, e.g. the vehicle's own
+    when re-planning in flight, so that the bank angle does not step at the
+    switch; a single quintic meets it by its start magnitude."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     v.check_ends(s, g)
     kappa_max, d_safe = v.check_bounds(kappa_max, d_safe)
@@ -113,38 +120,61 @@ def plan(
     obs = v.as_obstacles(obstacles)
     check_options(options)
     continuity = default_continuity(continuity, options.get("rule"))
+    kappa0 = check_start_curvature(start_curvature, continuity)
     mode = options.get("mode", "paper")
     case = classify(s, g, mode)
-    wp_opts = {**{k: val for k, val in options.items() if k in _WAYPOINT_OPTIONS}, "continuity": continuity}
+    wp_opts = {**{k: val for k, val in options.items() if k in _WAYPOINT_OPTIONS}, "continuity": continuity,
+               "start_curvature": kappa0}
     cv_opts = {k: val for k, val in options.items() if k in _CURVATURE_OPTIONS}
+
+    def single(r: PlanResult) -> PlanResult:
+        """A single-quintic result with the start curvature held (re-checked)."""
+        if kappa0 is None or r.path is None:
+            return replace(r, continuity=continuity, start_curvature=kappa0)
+        path = held_start(r.path, s, g, kappa0)
+        if path is None:
+            return replace(r, feasible=False, continuity=continuity, start_curvature=kappa0,
+                           reason=f"no {r.method} quintic starts with curvature {kappa0:.6g} 1/m")
+        return make_result(path, obs, kappa_max, d_safe, r.method, case, (), r.iterations, (*r.stages, path),
+                           None, None, continuity, start_curvature=kappa0)
+
+    def curvature(**opts: Any) -> PlanResult:
+        return single(plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **opts))
+
+    if kappa0 is not None and not kappa_mask(np.array([abs(kappa0)]), kappa_max)[0]:
+        return make_result(None, obs, kappa_max, d_safe, method, case, continuity=continuity, start_curvature=kappa0,
+                           reason=f"start_curvature {kappa0:.6g} 1/m exceeds kappa_max {kappa_max:.6g} 1/m")
     if method == "curvature":
-        return replace(plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **cv_opts), continuity=continuity)
+        return curvature(**cv_opts)
     if method == "waypoint":
         return plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **wp_opts)
-    direct = make_result(PHPath([PHQuintic.from_poses(s, g)]), obs, kappa_max, d_safe, "direct", case,
-                         continuity=continuity)
+    direct = single(make_result(PHPath([PHQuintic.from_poses(s, g)]), obs, kappa_max, d_safe, "direct", case,
+                                continuity=continuity))
     if method == "direct" or direct.feasible:
         return direct
     blocked = blocked_end(s, g, obs, d_safe)
     if blocked is not None:
-        return make_result(None, obs, kappa_max, d_safe, "auto", case, reason=blocked, continuity=continuity)
+        return make_result(None, obs, kappa_max, d_safe, "auto", case, reason=blocked, continuity=continuity,
+                           start_curvature=kappa0)
     # The cheap candidates first: the tangent rule (unless a rule is given)
     # and a coarse single-quintic pass capped at its length; the search
     # fallback only when neither is feasible.
     explicit_rule = wp_opts.get("rule") is not None
     wp = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{"rule": "tangent", **wp_opts})
     base_opts = {**AUTO_BASELINE, **cv_opts, **({"max_length": wp.length} if wp.feasible else {})}
-    base = plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **base_opts)
+    base = curvature(**base_opts)
+    if wp.feasible and base.feasible and base.length > wp.length:  # a held start curvature lengthened it
+        return wp
     if not base.feasible:
         if not wp.feasible and not explicit_rule:
             wp = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{**wp_opts, "rule": "auto"})
         return wp
     if "refine" not in cv_opts:  # it is returned: polish it (within the same cap)
-        polished = plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **{**base_opts, **AUTO_POLISH})
+        polished = curvature(**{**base_opts, **AUTO_POLISH})
         base = polished if polished.feasible and polished.length <= base.length else base
     if not wp.feasible and not explicit_rule and base.length > AUTO_LOOP * direct.length:
         # The only cheap path is a loop: the search is worth its cost here.
         searched = plan_waypoint(s, g, obs, kappa_max, d_safe, case=case, **{**wp_opts, "rule": "search"})
         if searched.feasible and searched.length < base.length:
             return searched
-    return replace(base, continuity=continuity)
+    return base

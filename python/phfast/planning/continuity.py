@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _core
-from .._core import Pose
+from .._core import PHPath, Pose
 from ..geometry import Obstacle
 from .chains import Objective, chain_scores, end_curvature, join
-from .verify import G2_RTOL, curvature_jumps
+from .verify import G2_RTOL, holds_g2
 
-__all__ = ["Joins", "g2_candidates", "g2_poses", "scored_chains", "MAX_SWEEPS"]
+__all__ = ["Joins", "chain_of", "g2_candidates", "g2_poses", "held_start", "scored_chains", "MAX_SWEEPS"]
 
 #: Sweeps over the joins of a multi-waypoint path before G2 is declared
 #: unreachable (each join's tuning can disturb its neighbours).
@@ -41,6 +41,8 @@ class Joins:
     continuity: str = "G1"
     start_curvature: float | None = None
     hold_start: bool = True
+    #: False when ``a`` is the path's start, whose pose no sweep may turn.
+    relaxable: bool = True
 
     def lenient(self) -> "Joins":
         """The same joins with the start's curvature left to the sweep."""
@@ -49,7 +51,8 @@ class Joins:
     @property
     def can_relax(self) -> bool:
         """Whether :meth:`lenient` would admit more chains."""
-        return self.continuity == "G2" and self.start_curvature is not None and self.hold_start
+        return (self.continuity == "G2" and self.start_curvature is not None and self.hold_start
+                and self.relaxable)
 
 
 G1_JOINS = Joins()
@@ -117,30 +120,61 @@ def scored_chains(
 
 
 def g2_poses(
-    poses: Sequence[Pose], kscales: Sequence[tuple[float, float]]
+    poses: Sequence[Pose], kscales: Sequence[tuple[float, float]], start_curvature: float | None = None
 ) -> tuple[list[Pose], list[tuple[float, float]]] | None:
     """The chain through ``poses`` (tangent magnitudes per segment as
-    multiples of its chord) made G2 at every interior pose, in one forward
-    sweep: each join is solved with the curvature at the pose before it
+    multiples of its chord) made G2 at every interior pose, and with
+    curvature ``start_curvature`` (1/m) at its start when given, in forward
+    sweeps: each join is solved with the curvature at the pose before it
     held (:func:`g2_candidates` with ``start_curvature``), so a later join
     never disturbs an earlier one. The tuned poses (a waypoint's heading
-    may turn) and magnitudes, or None when a join cannot be met."""
+    may turn; the ends never do) and magnitudes, or None when a join
+    cannot be met."""
     poses, ks = list(poses), [(float(k[0]), float(k[1])) for k in kscales]
     for _ in range(MAX_SWEEPS):
-        path = join(poses, ks)
-        scale = max(path.max_curvature, 1.0 / path.length)
-        if len(poses) < 3 or np.max(np.abs(curvature_jumps(path))) <= 0.1 * G2_RTOL * scale:
+        if holds_g2(join(poses, ks), start_curvature, 0.1 * G2_RTOL):
             return poses, ks
+        if len(poses) == 2:  # one quintic: only its start curvature to meet
+            assert start_curvature is not None
+            a, b = poses
+            chord = a.distance_to(b)
+            matched = _core.hold_start_curvature(a, b, ks[0][0] * chord, ks[0][1] * chord, start_curvature)
+            if matched is None:
+                return None
+            ks[0] = (matched[0] / chord, matched[1] / chord)
+            continue
         for j in range(1, len(poses) - 1):
             a, w, b = poses[j - 1], poses[j], poses[j + 1]
-            held = end_curvature(poses, ks, j - 2) if j >= 2 else None
+            held = end_curvature(poses, ks, j - 2) if j >= 2 else start_curvature
+            # The path's start pose cannot turn: its curvature is held or nothing.
+            strict = j == 1 and start_curvature is not None
             wps, tuned, good = g2_candidates(a, b, np.array([[w.x, w.y, w.heading]]),
-                                            np.array([[*ks[j - 1], *ks[j]]]), held)
+                                            np.array([[*ks[j - 1], *ks[j]]]), held, strict)
             if not good[0]:
                 return None
             poses[j] = Pose(w.x, w.y, float(wps[0, 2]))
             ks[j - 1] = (float(tuned[0, 0]), float(tuned[0, 1]))
             ks[j] = (float(tuned[0, 2]), float(tuned[0, 3]))
-    path = join(poses, ks)
-    scale = max(path.max_curvature, 1.0 / path.length)
-    return (poses, ks) if np.max(np.abs(curvature_jumps(path))) <= G2_RTOL * scale else None
+    return (poses, ks) if holds_g2(join(poses, ks), start_curvature) else None
+
+
+def chain_of(path: PHPath, start: Pose | None = None, goal: Pose | None = None
+             ) -> tuple[list[Pose], list[tuple[float, float]]]:
+    """The poses and per-segment tangent magnitudes (multiples of each
+    chord) of ``path``, as :func:`~phfast.planning.chains.join` takes them;
+    ``start``/``goal``: the exact end poses, when known (the path's own are
+    recomputed from its coefficients)."""
+    poses = [q.start for q in path.segments] + [path.segments[-1].end]
+    poses[0], poses[-1] = start or poses[0], goal or poses[-1]
+    ks = [(abs(q.w[0]) ** 2 / a.distance_to(b), abs(q.w[2]) ** 2 / a.distance_to(b))
+          for q, a, b in zip(path.segments, poses, poses[1:])]
+    return poses, ks
+
+
+def held_start(path: PHPath, start: Pose, goal: Pose, start_curvature: float) -> PHPath | None:
+    """``path`` with curvature ``start_curvature`` (1/m) at its start: a
+    single quintic by its start magnitude, a chain by :func:`g2_poses`
+    (its joins kept G2); None when that curvature cannot be reached (an
+    end's curvature keeps the sign its geometry gives it)."""
+    tuned = g2_poses(*chain_of(path, start, goal), start_curvature)
+    return None if tuned is None else join(*tuned)

@@ -32,6 +32,8 @@ class PlanResult:
     largest curvature change at a join (0 for one quintic);
     ``max_curvature_rate`` (1/m^2) the exact largest ``|dkappa/ds|`` within
     the segments (a G1 join's jump is not a rate: see ``curvature_jump``).
+    ``start_curvature`` (1/m) is the curvature the path was asked to start
+    with (None: free), checked by the verdict to the G2 tolerance.
     """
 
     path: PHPath | None
@@ -50,6 +52,7 @@ class PlanResult:
     continuity: str = "G1"
     curvature_jump: float = math.nan
     max_curvature_rate: float = math.nan
+    start_curvature: float | None = None
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields as a plain dict (for tables and JSON)."""
@@ -68,6 +71,7 @@ class PlanResult:
             "continuity": self.continuity,
             "curvature_jump": self.curvature_jump,
             "max_curvature_rate": self.max_curvature_rate,
+            "start_curvature": self.start_curvature,
         }
 
 
@@ -84,6 +88,8 @@ def make_result(
     reason: str | None = None,
     rule: str | None = None,
     continuity: str = "G1",
+    *,
+    start_curvature: float | None = None,
 ) -> PlanResult:
     """A :class:`PlanResult` whose verdict comes from re-checking ``path``
     with :func:`~phfast.planning.verify.check_path` (``reason``, if given,
@@ -91,9 +97,9 @@ def make_result(
     if path is None:
         return PlanResult(
             None, False, reason or "no path", method, case, tuple(waypoints), iterations, stages=tuple(stages), rule=rule,
-            continuity=continuity,
+            continuity=continuity, start_curvature=start_curvature,
         )
-    ok, why, clearance = verdict(path, obstacles, kappa_max, d_safe, continuity)
+    ok, why, clearance = verdict(path, obstacles, kappa_max, d_safe, continuity, start_curvature)
     if math.isnan(clearance):  # the verdict stopped at a curvature jump
         clearance = min_path_clearance(path, obstacles)
     return PlanResult(
@@ -113,4 +119,5 @@ def make_result(
         continuity,
         curvature_jump(path),
         path.max_curvature_rate,
+        start_curvature,
     )

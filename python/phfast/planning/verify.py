@@ -33,6 +33,7 @@ import numpy as np
 
 from .. import args
 from .._core import PHPath, PHQuintic, Pose
+from ..errors import InvalidInputError
 from ..geometry import Obstacle
 
 __all__ = [
@@ -41,6 +42,9 @@ __all__ = [
     "G2_RTOL",
     "CONTINUITIES",
     "default_continuity",
+    "check_start_curvature",
+    "holds_g2",
+    "start_curvature_error",
     "curvature_jumps",
     "curvature_jump",
     "is_clear",
@@ -86,6 +90,22 @@ def curvature_jump(path: PHPath | PHQuintic) -> float:
 
 def _g2_tolerance(path: PHPath) -> float:
     return G2_RTOL * max(path.max_curvature, 1.0 / path.length)
+
+
+def start_curvature_error(path: PHPath, start_curvature: float) -> float:
+    """``|kappa(0) - start_curvature|`` (1/m): how far the path's curvature
+    at its start is from the one asked for (G2 with the path before it)."""
+    return abs(path.segments[0].curvature(0.0) - start_curvature)
+
+
+def holds_g2(path: PHPath, start_curvature: float | None = None, rtol: float = G2_RTOL) -> bool:
+    """Whether every join of ``path``, and its start when ``start_curvature``
+    (1/m) is given, is curvature-continuous to ``rtol`` of the curvature
+    scale ``max(max |kappa|, 1 / length)`` (the G2 rule above)."""
+    tol = rtol * max(path.max_curvature, 1.0 / path.length)
+    if len(path.segments) > 1 and np.max(np.abs(curvature_jumps(path))) > tol:
+        return False
+    return start_curvature is None or start_curvature_error(path, start_curvature) <= tol
 
 
 def is_clear(clearance: float, d_safe: float, scale: float) -> bool:
@@ -138,22 +158,38 @@ def check_path(
     kappa_max: float | None,
     d_safe: float,
     continuity: str = "G1",
+    start_curvature: float | None = None,
 ) -> tuple[bool, str | None, float]:
     """Whether ``path`` (a ``PHPath`` or ``PHQuintic``) keeps ``d_safe`` (m)
     from every obstacle and obeys ``kappa_max`` (1/m, None for no bound),
-    with curvature-continuous joins if ``continuity="G2"``: ``(ok, reason,
-    min_clearance)``. Arguments are validated."""
+    with curvature-continuous joins if ``continuity="G2"`` and, when
+    ``start_curvature`` (1/m) is given, that curvature at its start (to the
+    same G2 tolerance): ``(ok, reason, min_clearance)``. Arguments are
+    validated."""
     if isinstance(path, PHQuintic):
         path = PHPath([path])
     if not isinstance(path, PHPath):
         raise TypeError(f"path must be a PHPath or PHQuintic, got {type(path).__name__}")
     k, d = args.check_bounds(kappa_max, d_safe)
     args.check_choice(continuity, "continuity", CONTINUITIES)
-    return verdict(path, args.as_obstacles(obstacles), k, d, continuity)
+    kappa0 = check_start_curvature(start_curvature, continuity)
+    return verdict(path, args.as_obstacles(obstacles), k, d, continuity, kappa0)
+
+
+def check_start_curvature(start_curvature: Any, continuity: str) -> float | None:
+    """``start_curvature`` validated: None, or a finite curvature (1/m) with
+    ``continuity="G2"`` (it is a curvature-continuity condition)."""
+    if start_curvature is None:
+        return None
+    kappa0 = args.real(start_curvature, "start_curvature", unit="1/m")
+    if continuity != "G2":
+        raise InvalidInputError(f"start_curvature is a G2 condition: it needs continuity='G2', got {continuity!r}")
+    return kappa0
 
 
 def verdict(
-    path: PHPath, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float, continuity: str = "G1"
+    path: PHPath, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float, continuity: str = "G1",
+    start_curvature: float | None = None,
 ) -> tuple[bool, str | None, float]:
     """:func:`check_path` without the argument checks (the planners' inner loops)."""
     if continuity == "G2" and len(path.segments) > 1:
@@ -161,6 +197,10 @@ def verdict(
         if np.max(jumps) > _g2_tolerance(path):
             j = int(np.argmax(jumps))
             return False, f"curvature jumps by {jumps[j]:.3g} 1/m at waypoint {j} (continuity G2)", math.nan
+    if start_curvature is not None and start_curvature_error(path, start_curvature) > _g2_tolerance(path):
+        k0 = path.segments[0].curvature(0.0)
+        return False, f"the path starts with curvature {k0:.6g} 1/m, not start_curvature {start_curvature:.6g} 1/m", \
+            math.nan
     clearance = min_path_clearance(path, obstacles)
     if clearance <= 0.0:
         return False, "the path touches or crosses an obstacle", clearance

@@ -1,6 +1,9 @@
-"""In-flight re-planning of one vehicle: from its pose at the switch (G1),
-keeping the common arrival time, around stand-ins for the vehicles and
-moving obstacles it would come too close to (see :mod:`.simulate`)."""
+"""In-flight re-planning of one vehicle: from its pose and curvature at the
+switch (G2: the bank angle does not step), keeping the common arrival time,
+around stand-ins for the vehicles and moving obstacles it would come too
+close to (see :mod:`.simulate`). Only when no path holds the vehicle's
+curvature is it re-planned from its pose alone (G1 at the switch), and the
+event says by how much the curvature steps."""
 
 from __future__ import annotations
 
@@ -58,6 +61,7 @@ def _replan(
     p = leg.path.point_at_length(s)
     u = leg.path.tangent_at_length(s)
     here = Pose(float(p[0]), float(p[1]), math.atan2(float(u[1]), float(u[0])))
+    kappa_here = float(leg.path.curvature_at_length(s)) if SWARM_CONTINUITY == "G2" else None
     goal = sc.goals[i]
     remaining = swarm.arrival_time - t
     if remaining <= 0:
@@ -67,7 +71,25 @@ def _replan(
     except InvalidInputError as e:
         return None, f"too close to the goal to re-plan ({e})"
     target = leg.speed * remaining
-    reasons: list[str] = []  # why each attempt failed, reported together
+    reasons: list[str] = []
+    for held in ([kappa_here, None] if kappa_here is not None else [None]):
+        new, how = _replan_from(sc, swarm, legs, i, t, here, held, known, names, target, reasons)
+        if new is not None:
+            if kappa_here is not None and held is None:
+                step = abs(new.path.segments[0].curvature(0.0) - kappa_here)
+                how += f"; no path holds the current curvature {kappa_here:.4g} 1/m: it steps by {step:.4g} 1/m (G1)"
+            return new, how
+    return None, "; ".join(dict.fromkeys(reasons)) or "no feasible path from the current pose"
+
+
+def _replan_from(
+    sc: SwarmScenario, swarm: SwarmPlan, legs: list[list[Leg]], i: int, t: float, here: Pose,
+    start_curvature: float | None, known: list[Obstacle], names: list[str], target: float, reasons: list[str],
+) -> tuple[Leg | None, str]:
+    """:func:`_replan`'s attempts from ``here`` with ``start_curvature``
+    (1/m, None: free); the reasons of failed ones appended to ``reasons``."""
+    leg, goal = legs[i][-1], sc.goals[i]
+    remaining = swarm.arrival_time - t
     # The default planner first, then the other waypoint rules: each gives a
     # differently shaped path, which may keep the separation where another
     # does not. A round whose candidates come too close to another vehicle or
@@ -81,7 +103,8 @@ def _replan(
         new_standins: list[Obstacle] = []
         for method, opts in attempts:
             obstacles = known + standins
-            r = plan(here, goal, obstacles, sc.kappa_max, sc.d_safe, method, continuity=SWARM_CONTINUITY, **opts)
+            r = plan(here, goal, obstacles, sc.kappa_max, sc.d_safe, method, continuity=SWARM_CONTINUITY,
+                     start_curvature=start_curvature, **opts)
             if not r.feasible or r.path is None:
                 why = _rename_obstacles(r.reason, names + [f"stand-in {k}" for k in range(len(standins))])
                 reasons.append(f"no feasible path from the current pose ({opts.get('rule', method)}): {why}")
@@ -89,7 +112,8 @@ def _replan(
             candidates: list[tuple[PHPath, float]] = []
             if r.path.length <= target:
                 for ratio in (1.0, 0.6, 1.6, 0.4, 2.5):
-                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio, continuity=SWARM_CONTINUITY)
+                    q = lengthen_to(r.path, target, obstacles, sc.kappa_max, sc.d_safe, ratio=ratio,
+                                    continuity=SWARM_CONTINUITY, start_curvature=start_curvature)
                     if q is not None:
                         candidates.append((q, leg.speed))
             v = r.path.length / remaining
@@ -115,7 +139,7 @@ def _replan(
         if not new_standins:
             break
         standins = standins + new_standins[:_MAX_NEW_STANDINS]
-    return None, "; ".join(dict.fromkeys(reasons)) or "no feasible path from the current pose"
+    return None, ""
 
 
 _REPLAN_ROUNDS, _MAX_NEW_STANDINS = 3, 4

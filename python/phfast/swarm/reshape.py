@@ -18,7 +18,7 @@ from ..geometry import Obstacle
 from ..planning import check_path
 from ..planning.chains import join
 from ..planning.continuity import g2_poses
-from ..planning.verify import CONTINUITIES
+from ..planning.verify import CONTINUITIES, check_start_curvature
 
 __all__ = ["LENGTH_TOL", "lengthen_to"]
 
@@ -77,15 +77,17 @@ def _lengths(segs: Sequence[_Segment], f0: np.ndarray, f1: np.ndarray) -> np.nda
 
 class _G2Shape:
     """A G2 path's poses and magnitudes (multiples of each chord): the path
-    scaled by ``(f0, f1)`` with its joins re-tuned, or None where they
-    cannot be (the re-tuning may turn a waypoint's heading)."""
+    scaled by ``(f0, f1)`` with its joins (and its start curvature, when
+    given) re-tuned, or None where they cannot be (the re-tuning may turn a
+    waypoint's heading)."""
 
-    def __init__(self, segs: Sequence[_Segment]) -> None:
+    def __init__(self, segs: Sequence[_Segment], start_curvature: float | None) -> None:
         self.poses = [s.start for s in segs] + [segs[-1].end]
         self.ks = [(s.k0 / s.start.distance_to(s.end), s.k1 / s.start.distance_to(s.end)) for s in segs]
+        self.start_curvature = start_curvature
 
     def build(self, f0: float, f1: float) -> PHPath | None:
-        tuned = g2_poses(self.poses, [(a * f0, b * f1) for a, b in self.ks])
+        tuned = g2_poses(self.poses, [(a * f0, b * f1) for a, b in self.ks], self.start_curvature)
         return None if tuned is None else join(*tuned)
 
     def lengths(self, f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
@@ -105,6 +107,7 @@ def lengthen_to(
     d_safe: float,
     ratio: float = 1.0,
     continuity: str = "G1",
+    start_curvature: float | None = None,
 ) -> PHPath | None:
     """The path reshaped to length ``target`` (m, to a relative 1e-9) by
     scaling its tangent magnitudes — start magnitudes by ``f * ratio``, end
@@ -113,7 +116,8 @@ def lengthen_to(
     (e.g. a straight path, whose length no magnitude changes). With
     ``continuity="G2"`` the joins of every scaled path are re-tuned to
     G2 (a magnitude or a waypoint heading each), and the result is checked
-    as G2."""
+    as G2; ``start_curvature`` (1/m, G2 only) is held at the start too (the
+    path of an in-flight re-plan)."""
     if not isinstance(path, PHPath):
         raise TypeError(f"path must be a PHPath, got {args.describe(path)}")
     target = args.distance(target, "target", positive=True)
@@ -121,10 +125,11 @@ def lengthen_to(
     kappa_max, d_safe = args.check_bounds(kappa_max, d_safe)
     ratio = args.real(ratio, "ratio", lo=1e-3, hi=1e3)
     args.check_choice(continuity, "continuity", CONTINUITIES)
+    kappa0 = check_start_curvature(start_curvature, continuity)
     if abs(path.length - target) <= LENGTH_TOL * target and ratio == 1.0:
         return path
     segs = _segments_of(path)
-    g2 = _G2Shape(segs) if continuity == "G2" and len(segs) > 1 else None
+    g2 = _G2Shape(segs, kappa0) if continuity == "G2" and (len(segs) > 1 or kappa0 is not None) else None
 
     def lengths(f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
         return g2.lengths(f0, f1) if g2 is not None else _lengths(segs, f0, f1)
@@ -166,7 +171,7 @@ def lengthen_to(
         cand = g2.build(f * ratio, f / ratio) if g2 is not None else _build(segs, f * ratio, f / ratio)
         if cand is None or abs(cand.length - target) > LENGTH_TOL * target:
             continue
-        ok, _, _ = check_path(cand, obstacles, kappa_max, d_safe, continuity)
+        ok, _, _ = check_path(cand, obstacles, kappa_max, d_safe, continuity, kappa0)
         if ok:
             return cand
     return None

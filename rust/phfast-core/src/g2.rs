@@ -13,6 +13,7 @@
 
 use crate::batch::map_indexed;
 use crate::complex;
+use crate::g2_start::with_start_curvature;
 use crate::hermite::{from_poses_all, select_index, Pose, Select};
 use crate::quintic::PlanarPH;
 
@@ -164,9 +165,19 @@ pub fn g2_chain(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4], start_curvature: Opti
     let mut heading = w.heading;
     let mut k = k;
     for _ in 0..4 {
-        let wp = Pose::new(w.x, w.y, heading).ok()?;
-        let (k0, _, _) = match_curvature(a, &wp, k[0], k[1], End::Start, kappa_a)?;
-        k[0] = k0;
+        let mut wp = Pose::new(w.x, w.y, heading).ok()?;
+        if let Some((k0, _, _)) = match_curvature(a, &wp, k[0], k[1], End::Start, kappa_a) {
+            k[0] = k0;
+        } else if let Some(&(k1, _)) = with_start_curvature(a, &wp, k[0], k[1], kappa_a, MAX_TUNING).first() {
+            // The start turns the other way for every start magnitude (or
+            // must fly straight, kappa_a = 0, which none reaches): the
+            // waypoint's magnitude is solved for instead.
+            k[1] = k1;
+        } else {
+            // Or else the waypoint's heading moves that sign.
+            heading = start_by_heading(a, &wp, k, kappa_a)?;
+            wp = Pose::new(w.x, w.y, heading).ok()?;
+        }
         let (left, _) = selected(a, &wp, k[0], k[1])?;
         // Closing the join by the right segment keeps `a` as it is.
         if let Some((k2, _, _)) =
@@ -180,6 +191,33 @@ pub fn g2_chain(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4], start_curvature: Opti
         k = t;
     }
     None
+}
+
+/// The segment `start -> goal` (magnitudes `k0`, `k1`, m) made to start
+/// with curvature `kappa` (1/m): by its start magnitude ([`match_curvature`])
+/// or, when none reaches it, by its end magnitude (closed form,
+/// [`with_start_curvature`]), within [`MAX_TUNING`]. The tuned `(k0, k1)`.
+pub fn hold_start_curvature(start: &Pose, goal: &Pose, k0: f64, k1: f64, kappa: f64) -> Option<(f64, f64)> {
+    if let Some((t0, t1, _)) = match_curvature(start, goal, k0, k1, End::Start, kappa) {
+        return Some((t0, t1));
+    }
+    with_start_curvature(start, goal, k0, k1, kappa, MAX_TUNING).first().map(|&(t1, _)| (k0, t1))
+}
+
+/// The heading of the waypoint `w` (turned by at most [`MAX_HEADING_TURN`])
+/// for which the segment `a -> w` (magnitudes `k[0]`, `k[1]`, its branch
+/// held) starts with curvature `kappa_a`; None when none does.
+fn start_by_heading(a: &Pose, w: &Pose, k: [f64; 4], kappa_a: f64) -> Option<f64> {
+    let (_, branch) = selected(a, w, k[0], k[1])?;
+    let at = |turn: f64| Pose::new(w.x, w.y, w.heading + turn).ok();
+    let residual = |turn: f64| {
+        let c = on_branch(a, &at(turn)?, k[0], k[1], branch)?;
+        Some(end_curvature_signed(&c, End::Start) - kappa_a)
+    };
+    let chord = (w.position() - a.position()).norm();
+    let turn = solve_from_zero(residual, MAX_HEADING_TURN, G2_TOLERANCE * kappa_a.abs().max(1.0 / chord))?;
+    let wt = at(turn)?;
+    (selected(a, &wt, k[0], k[1]).map(|(_, b)| b) == Some(branch)).then_some(wt.heading)
 }
 
 /// [`g2_chain`] without a condition at `a`.
@@ -297,6 +335,36 @@ mod tests {
         };
         let (fl, fr) = (fd(&l, 1.0, -1.0), fd(&r, 0.0, 1.0));
         assert!((fl - fr).abs() < 1e-3 * kl.abs().max(0.05), "{fl} vs {fr}");
+    }
+
+    #[test]
+    fn a_straight_start_is_held() {
+        // Flying straight (kappa 0): no start magnitude gives kappa(0) = 0;
+        // the magnitude into the waypoint, or its heading, may.
+        let a = pose(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        let b = pose(0.0, 180.0, std::f64::consts::FRAC_PI_2);
+        let (mut held, mut tried) = (0, 0);
+        for (x, y) in [(8.0, 40.0), (-8.0, 40.0), (10.0, 60.0), (6.0, 30.0)] {
+            for h in [1.2, 1.4, 1.57, 1.75, 1.95] {
+                for m in [0.7, 1.0, 1.5, 2.5] {
+                    let w = pose(x, y, h);
+                    let c1 = (x * x + y * y).sqrt();
+                    let c2 = (x * x + (180.0 - y) * (180.0 - y)).sqrt();
+                    let k = [m * c1, m * c1, m * c2, m * c2];
+                    tried += 1;
+                    let Some((hw, t)) = g2_chain(&a, &w, &b, k, Some(0.0)) else { continue };
+                    let w = pose(x, y, hw);
+                    let l = from_poses(&a, &w, Some(t[0]), Some(t[1]), Select::Rotation).unwrap();
+                    let r = from_poses(&w, &b, Some(t[2]), Some(t[3]), Select::Rotation).unwrap();
+                    let scale = l.max_curvature().0.max(r.max_curvature().0).max(1.0 / c1);
+                    assert!(l.curvature(0.0).abs() <= 1e-11 * scale, "{}", l.curvature(0.0));
+                    assert!((l.curvature(1.0) - r.curvature(0.0)).abs() <= 1e-11 * scale);
+                    held += 1;
+                }
+            }
+        }
+        // 9 of the 80 (4 without the end-magnitude and heading routes).
+        assert!(held >= 6, "{held} of {tried}");
     }
 
     #[test]

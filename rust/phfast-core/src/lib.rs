@@ -14,6 +14,7 @@ pub mod complex;
 pub mod curvature_rate;
 pub mod error;
 pub mod g2;
+pub mod g2_start;
 pub mod geometry;
 pub mod grid;
 pub mod hermite;

@@ -65,3 +65,37 @@ pub fn g2_chains<'py>(
     }
     Ok((PyArray1::from_vec(py, headings), PyArray1::from_vec(py, flat).reshape([m, 4])?, PyArray1::from_vec(py, ok)))
 }
+
+/// The tangent magnitudes ``(k0, k1)`` (m) of the quintic ``start ->
+/// goal`` that starts with signed curvature ``target`` (1/m): its start
+/// magnitude tuned (the end one held), or, when no start magnitude reaches
+/// it (its sign is the geometry's, and a straight start, 0, is reached by
+/// none), its end magnitude solved for in closed form; each within a factor
+/// 16 of the given one, the curve the one ``PHQuintic.from_poses`` returns.
+/// None when neither exists.
+#[pyfunction]
+pub fn hold_start_curvature(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
+    k0: &Bound<'_, PyAny>,
+    k1: &Bound<'_, PyAny>,
+    target: &Bound<'_, PyAny>,
+) -> PyResult<Option<(f64, f64)>> {
+    let a = convert::pose(start, "start")?;
+    let b = convert::pose(goal, "goal")?;
+    let (m0, m1) = (convert::real(k0, "k0")?, convert::real(k1, "k1")?);
+    for (name, k) in [("k0", m0), ("k1", m1)] {
+        if !(k > 0.0) || !k.is_finite() {
+            return Err(invalid_input(format!("{name} must be a finite magnitude > 0 (m), got {k}")));
+        }
+    }
+    let kappa = convert::real(target, "target")?;
+    if !kappa.is_finite() {
+        return Err(invalid_input(format!("target must be a finite curvature (1/m), got {kappa}")));
+    }
+    if (a.position() - b.position()).norm() == 0.0 {
+        return Err(invalid_input("goal must differ from start in position".to_string()));
+    }
+    py.detach(|| guarded(|| g2::hold_start_curvature(&a, &b, m0, m1, kappa)))
+}

@@ -42,6 +42,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(queries::moving_clearance, m)?)?;
     m.add_function(wrap_pyfunction!(grid::pose_pair_grid_scores, m)?)?;
     m.add_function(wrap_pyfunction!(g2::g2_chains, m)?)?;
+    m.add_function(wrap_pyfunction!(g2::hold_start_curvature, m)?)?;
     m.add_function(wrap_pyfunction!(errors::_panic_for_tests, m)?)?;
     m.add("PARALLEL_THRESHOLD", phfast_core::batch::PARALLEL_THRESHOLD)?;
     m.add("MAX_OUTPUT_BYTES", limits::MAX_OUTPUT_BYTES as u64)?;
