@@ -206,3 +206,53 @@ def test_an_infeasible_g2_plan_says_why(seed):
     assert phfast.plan(start, goal, obs, 0.3, 1.0, "waypoint", continuity="G1").feasible
     r = phfast.plan(start, goal, obs, 0.3, 1.0, "waypoint")
     assert r.continuity == "G2" and not r.feasible and r.reason
+
+
+# ---------------------------------------------------------------------------
+# kappa_rate_max: a bound on |dkappa/ds| (roll rate)
+# ---------------------------------------------------------------------------
+def _dense_rate(path: phfast.PHPath) -> float:
+    """max |dkappa/ds| by differences of the curvature at dense arc lengths
+    (per segment: a G2 join's curvature is continuous, its rate need not be)."""
+    worst = 0.0
+    for q in path.segments:
+        t = np.asarray(q.param_at_length(np.linspace(0.0, q.length, 40001)))
+        k, s = np.asarray(q.curvature(t)), np.linspace(0.0, q.length, 40001)
+        worst = max(worst, float(np.max(np.abs(np.diff(k) / np.diff(s)))))
+    return worst
+
+
+@pytest.mark.parametrize("bound", [0.05, 0.03, 0.02, 0.01])
+def test_kappa_rate_max_is_held(bound):
+    sc = paper_scenario()
+    free = phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe)
+    assert free.max_curvature_rate > 0.05  # the bound binds
+    r = phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, kappa_rate_max=bound)
+    assert r.feasible, r.reason
+    assert r.max_curvature_rate <= bound * (1 + 1e-12)
+    assert _dense_rate(r.path) <= bound * (1 + 1e-3)
+    _check_g2(r.path, max(r.max_curvature, 1.0 / r.length))
+    assert _dense_clearance(r.path, sc.obstacles) >= sc.d_safe - 1e-6
+
+
+def test_kappa_rate_max_too_tight_says_why():
+    sc = paper_scenario()
+    r = phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, kappa_rate_max=1e-4)
+    assert not r.feasible and r.reason
+
+
+def test_kappa_rate_max_on_g1_joins_is_unbounded():
+    sc = paper_scenario()
+    r = phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, "waypoint", continuity="G1",
+                    kappa_rate_max=10.0)
+    assert not r.feasible and "needs G2" in r.reason
+
+
+@pytest.mark.parametrize("bad, exc", [(0.0, ValueError), (-1.0, ValueError), (math.nan, ValueError),
+                                      (math.inf, ValueError), ("1", TypeError)])
+def test_kappa_rate_max_is_validated(bad, exc):
+    sc = paper_scenario()
+    with pytest.raises(exc, match="kappa_rate_max"):
+        phfast.plan(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, kappa_rate_max=bad)
+    with pytest.raises(exc, match="kappa_rate_max"):
+        phfast.plan_waypoint(sc.start, sc.goal, sc.obstacles, sc.kappa_max, sc.d_safe, kappa_rate_max=bad)

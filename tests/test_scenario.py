@@ -106,7 +106,8 @@ def test_module_docstring_format_loads():
     text = "\n".join(line[4:] for line in block.splitlines())
     sc = loads_scenario(text)
     assert sc.name == "paper" and len(sc.obstacles) == 3
-    assert sc.options == {"rule": "tangent", "mode": "paper", "objective": "energy", "continuity": "G2"}
+    assert sc.options == {"rule": "tangent", "mode": "paper", "objective": "energy", "continuity": "G2",
+                          "kappa_rate_max": 0.05}
 
 
 # ---------------------------------------------------------------------------
@@ -250,3 +251,15 @@ def test_file_errors(tmp_path):
     with pytest.raises(ScenarioError, match="UTF-8") as ei:
         load_scenario(p)
     assert ei.value.line == 1
+
+
+def test_continuity_and_rate_keys():
+    text = Path("examples/paper.toml").read_text()
+    sc = loads_scenario(text.replace("d_safe = 1.0", 'd_safe = 1.0\ncontinuity = "G1"\nkappa_rate_max = 0.03', 1))
+    assert sc.options == {"continuity": "G1", "kappa_rate_max": 0.03}
+    for bad, key in [('continuity = "G3"', "continuity"), ("kappa_rate_max = 0", "kappa_rate_max"),
+                     ('kappa_rate_max = "x"', "kappa_rate_max")]:
+        with pytest.raises(ScenarioError, match=key):
+            loads_scenario(text.replace("d_safe = 1.0", f"d_safe = 1.0\n{bad}", 1))
+    r = loads_scenario(text.replace("d_safe = 1.0", "d_safe = 1.0\nkappa_rate_max = 0.03", 1)).plan()
+    assert r.feasible and r.max_curvature_rate <= 0.03 * (1 + 1e-12) and r.continuity == "G2"

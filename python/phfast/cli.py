@@ -295,6 +295,8 @@ def _summary_text(sc, src: str, requested: str, r, seconds: float) -> str:
         f"length      {_fmt(r.length, 'm')}",
         f"energy      {_fmt(r.bending_energy, '1/m')}  (bending energy, integral of kappa^2 ds)",
         f"max curv.   {_fmt(r.max_curvature, '1/m')}" + (f"  (bound {sc.kappa_max:g})" if sc.kappa_max is not None else ""),
+        f"curv. rate  {_fmt(r.max_curvature_rate, '1/m^2')}  (max |dkappa/ds|"
+        + (f", bound {sc.options['kappa_rate_max']:g})" if "kappa_rate_max" in sc.options else ")"),
         f"clearance   {_fmt(r.min_clearance, 'm')}  (d_safe {sc.d_safe:g})",
         f"iterations  {r.iterations}",
         f"time        {seconds * 1e3:.1f} ms",

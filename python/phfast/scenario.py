@@ -14,6 +14,7 @@ Format (units: metres, degrees, 1/m)::
     objective = "energy"    # optional, waypoint search: "energy" | "length"
     continuity = "G2"       # optional, waypoint joins: "G2" (default, curvature too) | "G1" (the paper's)
     kappa_max = 0.2         # optional, curvature bound (1/m, > 0); absent: no bound
+    kappa_rate_max = 0.05   # optional, bound on |dkappa/ds| (1/m^2, > 0; roll rate: p_max g / V^3); absent: none
     d_safe = 1.0            # optional, safety distance (m, >= 0); default 0
 
     [start]                 # required
@@ -80,7 +81,7 @@ MODES = ("paper", "chord")
 OBJECTIVES = ("energy", "length")
 CONTINUITIES = ("G2", "G1")
 
-_TOP_KEYS = ("name", "method", "rule", "mode", "objective", "continuity", "kappa_max", "d_safe", "start", "goal", "obstacles")
+_TOP_KEYS = ("name", "method", "rule", "mode", "objective", "continuity", "kappa_max", "kappa_rate_max", "d_safe", "start", "goal", "obstacles")
 _POSE_KEYS = ("x", "y", "heading_deg")
 _OBSTACLE_KEYS = {
     "circle": ("type", "center", "radius"),
@@ -323,6 +324,11 @@ def _build(doc: Mapping[str, Any], source: str, default_name: str) -> Scenario:
     kappa_max = c.number(doc, "kappa_max", "", required=False)
     if kappa_max is not None and not kappa_max > 0:
         raise c.fail("kappa_max", f"must be > 0 (1/m), got {_num(kappa_max)}; leave it out for no curvature bound")
+    rate_max = c.number(doc, "kappa_rate_max", "", required=False)
+    if rate_max is not None:
+        if not rate_max > 0:
+            raise c.fail("kappa_rate_max", f"must be > 0 (1/m^2), got {_num(rate_max)}; leave it out for no bound")
+        options["kappa_rate_max"] = rate_max
     d_safe = c.distance(doc, "d_safe", 0.0)
     assert d_safe is not None
     start = c.pose(doc, "start")

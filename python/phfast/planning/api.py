@@ -15,7 +15,7 @@ from ..errors import InvalidInputError
 from .baseline import check_length_ratio, check_tol, plan_curvature
 from .result import PlanResult, make_result
 from .continuity import held_start
-from .verify import blocked_end, check_start_curvature, default_continuity, kappa_mask
+from .verify import blocked_end, check_kappa_rate_max, check_start_curvature, default_continuity, kappa_mask
 from .waypoint import RULES, plan_waypoint
 
 __all__ = ["Method", "METHODS", "plan"]
@@ -42,10 +42,12 @@ def check_options(options: dict[str, Any]) -> None:
     """Every option of :func:`plan` is validated up front, whichever method
     runs (also by ``experiments.Scenario`` and the sweeps)."""
     for key, val in options.items():
-        if key not in _WAYPOINT_OPTIONS + _CURVATURE_OPTIONS + ("continuity",):
+        if key not in _WAYPOINT_OPTIONS + _CURVATURE_OPTIONS + ("continuity", "kappa_rate_max"):
             raise TypeError(f"plan() got an unexpected option {key!r}")
         if key == "continuity":
             default_continuity(val, None)
+        elif key == "kappa_rate_max":
+            check_kappa_rate_max(val)
         elif key == "rule" and val is not None:
             v.check_choice(val, "rule", RULES)
         elif key == "mode":
@@ -82,6 +84,7 @@ def plan(
     *,
     continuity: str | None = None,
     start_curvature: float | None = None,
+    kappa_rate_max: float | None = None,
     **options: Any,
 ) -> PlanResult:
     """Plans a PH path from ``start`` to ``goal`` (poses in metres and
@@ -111,7 +114,15 @@ def plan(
     silently. ``start_curvature`` (1/m, signed, left turns positive; G2
     only): the curvature the path must start with, e.g. the vehicle's own
     when re-planning in flight, so that the bank angle does not step at the
-    switch; a single quintic meets it by its start magnitude."""
+    switch; a single quintic meets it by its start magnitude.
+    ``kappa_rate_max`` (1/m^2): a bound on ``|dkappa/ds|`` (exact, within the
+    segments; a curvature step at a join is an unbounded rate, so waypoint
+    paths need G2). A fixed-wing vehicle at speed ``V`` banks at
+    ``phi = atan(V^2 kappa / g)``, so its roll rate is ``(V^3 / g) dkappa/ds
+    / (1 + (V^2 kappa / g)^2) <= (V^3 / g) dkappa/ds``: a roll-rate limit
+    ``p_max`` (rad/s) is met by ``kappa_rate_max = p_max g / V^3``. The
+    waypoint method searches under the bound; the single-quintic methods
+    are checked against it."""
     s, g = v.as_pose(start, "start"), v.as_pose(goal, "goal")
     v.check_ends(s, g)
     kappa_max, d_safe = v.check_bounds(kappa_max, d_safe)
@@ -121,22 +132,30 @@ def plan(
     check_options(options)
     continuity = default_continuity(continuity, options.get("rule"))
     kappa0 = check_start_curvature(start_curvature, continuity)
+    rate_max = check_kappa_rate_max(kappa_rate_max)
     mode = options.get("mode", "paper")
     case = classify(s, g, mode)
     wp_opts = {**{k: val for k, val in options.items() if k in _WAYPOINT_OPTIONS}, "continuity": continuity,
-               "start_curvature": kappa0}
+               "start_curvature": kappa0,
+               "kappa_rate_max": rate_max}
     cv_opts = {k: val for k, val in options.items() if k in _CURVATURE_OPTIONS}
 
     def single(r: PlanResult) -> PlanResult:
-        """A single-quintic result with the start curvature held (re-checked)."""
-        if kappa0 is None or r.path is None:
+        """A single-quintic result with the start curvature held and the
+        rate bound checked (re-verified)."""
+        if r.path is None:
             return replace(r, continuity=continuity, start_curvature=kappa0)
+        if kappa0 is None:
+            if rate_max is None:
+                return replace(r, continuity=continuity)
+            return make_result(r.path, obs, kappa_max, d_safe, r.method, case, (), r.iterations, r.stages, None, None,
+                               continuity, kappa_rate_max=rate_max)
         path = held_start(r.path, s, g, kappa0)
         if path is None:
             return replace(r, feasible=False, continuity=continuity, start_curvature=kappa0,
                            reason=f"no {r.method} quintic starts with curvature {kappa0:.6g} 1/m")
         return make_result(path, obs, kappa_max, d_safe, r.method, case, (), r.iterations, (*r.stages, path),
-                           None, None, continuity, start_curvature=kappa0)
+                           None, None, continuity, start_curvature=kappa0, kappa_rate_max=rate_max)
 
     def curvature(**opts: Any) -> PlanResult:
         return single(plan_curvature(s, g, obs, kappa_max, d_safe, case=case, **opts))

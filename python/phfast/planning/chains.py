@@ -69,14 +69,16 @@ def chain_scores(
     d_safe: float,
     objective: Objective,
     second_obstacles: Sequence[Obstacle] | None = None,
+    kappa_rate_max: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per candidate chain a -> W -> b: feasible, objective value (inf if
     infeasible or degenerate) and a violation measure (0 when feasible).
     The first half is checked against ``obstacles``, the second against
     ``second_obstacles`` (default: the same): a waypoint is inserted for one
     obstacle at a time, and obstacles further along get the next waypoint.
-    Curvature is computed first and clearance only where the curvature bound
-    holds (the expensive part skipped where it cannot matter)."""
+    Curvature (and, with ``kappa_rate_max`` (1/m^2), its rate) is computed
+    first and clearance only where the bounds hold (the expensive part
+    skipped where it cannot matter)."""
     if second_obstacles is None:
         second_obstacles = obstacles
     m = len(wps)
@@ -92,6 +94,13 @@ def chain_scores(
     first, second = _chains_batch(a, b, wps[idx], kscale[idx])
     kappa = np.maximum(first.max_curvature, second.max_curvature)
     bent = kappa_mask(kappa, kappa_max)
+    rate = None
+    if kappa_rate_max is not None:
+        rate = np.full(len(idx), np.inf)
+        sel = np.flatnonzero(bent)
+        if sel.size:
+            rate[sel] = np.maximum(first.take(sel).max_curvature_rate, second.take(sel).max_curvature_rate)
+        bent &= kappa_mask(rate, kappa_rate_max)
     # Clearance of the chains that obey the bound; the others count one
     # full unit of clearance violation (unknown, and irrelevant).
     clear = np.zeros(len(idx))
@@ -105,6 +114,8 @@ def chain_scores(
         viol = np.where(bent, np.maximum(d_safe - clear, 0.0) / max(d_safe, tiny) + (clear <= 0.0), 1.0)
         if kappa_max is not None:
             viol = viol + np.maximum(kappa / kappa_max - 1.0, 0.0)
+        if rate is not None:
+            viol = viol + np.where(np.isfinite(rate), np.maximum(rate / kappa_rate_max - 1.0, 0.0), 1.0)
     violation[idx] = np.where(ok, 0.0, viol)
     feasible[idx] = ok
     good = np.flatnonzero(ok)

@@ -102,6 +102,7 @@ def scored_chains(
     objective: Objective,
     second_obstacles: Sequence[Obstacle] | None = None,
     joins: Joins = G1_JOINS,
+    kappa_rate_max: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`~phfast.planning.chains.chain_scores` of candidate chains,
     first tuned for G2 when ``joins.continuity="G2"`` (a chain without a G2
@@ -111,7 +112,7 @@ def scored_chains(
     if joins.continuity == "G2":
         wps, kscale, ok = g2_candidates(a, b, wps, kscale, joins.start_curvature, joins.hold_start)
     feasible, value, violation = chain_scores(a, b, wps, kscale, obstacles, kappa_max, d_safe, objective,
-                                              second_obstacles)
+                                              second_obstacles, kappa_rate_max)
     if ok is not None:
         feasible &= ok
         value[~ok] = np.inf

@@ -33,8 +33,9 @@ _GROWING = (1, 2, 8, 1000)  # rounds evaluated per batch: cheap when the first w
 class Problem:
     """One waypoint planning problem, validated: the poses (m, rad), the
     obstacles, ``kappa_max`` (1/m or None), ``d_safe`` (m), the rule's
-    options, the pair's case, the join ``continuity`` and, for G2, the
-    curvature the path must start with (1/m or None)."""
+    options, the pair's case, the join ``continuity``, for G2 the
+    curvature the path must start with (1/m or None), and the bound on
+    ``|dkappa/ds|`` (1/m^2 or None)."""
 
     start: Pose
     goal: Pose
@@ -48,13 +49,15 @@ class Problem:
     case: CaseInfo
     continuity: str
     start_curvature: float | None = None
+    kappa_rate_max: float | None = None
 
     def with_(self, **changes: Any) -> "Problem":
         return replace(self, **changes)
 
     def check(self, path: PHPath) -> bool:
         """The full verdict on ``path`` for this problem."""
-        return verdict(path, self.obstacles, self.kappa_max, self.d_safe, self.continuity, self.start_curvature)[0]
+        return verdict(path, self.obstacles, self.kappa_max, self.d_safe, self.continuity, self.start_curvature,
+                       self.kappa_rate_max)[0]
 
 
 def _process(pb: Problem, a: Pose, b: Pose, obstacle: Obstacle, rule: str, heading: float | None,
@@ -79,7 +82,7 @@ def _process(pb: Problem, a: Pose, b: Pose, obstacle: Obstacle, rule: str, headi
         ks = np.concatenate([k for _, k in batch])
         round_of = np.concatenate([np.full(len(w), used + i) for i, (w, _) in enumerate(batch)])
         wps, ks, feasible, value, violation = scored_chains(a, b, wps, ks, pb.obstacles, pb.kappa_max, pb.d_safe,
-                                                            pb.objective, [obstacle], joins)
+                                                            pb.objective, [obstacle], joins, pb.kappa_rate_max)
         for r in range(used, used + len(batch)):
             mine = np.flatnonzero(round_of == r)
             ok = mine[feasible[mine]]
@@ -99,9 +102,9 @@ def _insert(pb: Problem, a: Pose, b: Pose, case: CaseInfo, obstacle: Obstacle, r
     if rule == "search":
         table = intermediate_heading(a, b, "paper", case)
         args = (a, b, obstacle, pb.obstacles, pb.kappa_max, pb.d_safe, pb.objective, table)
-        best = search_waypoint(*args, joins)
+        best = search_waypoint(*args, joins, pb.kappa_rate_max)
         if best is None and joins.can_relax:
-            best = search_waypoint(*args, joins.lenient())
+            best = search_waypoint(*args, joins.lenient(), pb.kappa_rate_max)
         return best, 1, [best] if best is not None else []
     heading = intermediate_heading(a, b, pb.mode, case)
     found = _process(pb, a, b, obstacle, rule, heading, joins)
@@ -167,7 +170,8 @@ def plan_by_insertion(pb: Problem, rule: str) -> PlanResult:
         # G2 may turn the waypoints' headings: report them as flown (path order).
         wps = poses[1:-1] if g2 else waypoints
         return make_result(path, obstacles, pb.kappa_max, pb.d_safe, "waypoint", pb.case, wps, iterations, stages,
-                           reason, rule, pb.continuity, start_curvature=pb.start_curvature)
+                           reason, rule, pb.continuity, start_curvature=pb.start_curvature,
+                           kappa_rate_max=pb.kappa_rate_max)
 
     def held(seg: int) -> Joins:
         """The joins of a chain inserted into segment ``seg``: for G2, the

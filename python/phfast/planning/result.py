@@ -90,6 +90,7 @@ def make_result(
     continuity: str = "G1",
     *,
     start_curvature: float | None = None,
+    kappa_rate_max: float | None = None,
 ) -> PlanResult:
     """A :class:`PlanResult` whose verdict comes from re-checking ``path``
     with :func:`~phfast.planning.verify.check_path` (``reason``, if given,
@@ -99,7 +100,7 @@ def make_result(
             None, False, reason or "no path", method, case, tuple(waypoints), iterations, stages=tuple(stages), rule=rule,
             continuity=continuity, start_curvature=start_curvature,
         )
-    ok, why, clearance = verdict(path, obstacles, kappa_max, d_safe, continuity, start_curvature)
+    ok, why, clearance = verdict(path, obstacles, kappa_max, d_safe, continuity, start_curvature, kappa_rate_max)
     if math.isnan(clearance):  # the verdict stopped at a curvature jump
         clearance = min_path_clearance(path, obstacles)
     return PlanResult(

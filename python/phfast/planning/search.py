@@ -44,7 +44,7 @@ def _candidates(obstacle: Obstacle, d_safe: float, table_heading: float | None) 
 
 
 def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, objective, second, joins: Joins,
-            rounds: int = 10) -> Waypoint:
+            kappa_rate_max: float | None, rounds: int = 10) -> Waypoint:
     """Coordinate pattern search on (x, y, heading, log magnitudes) of a
     feasible waypoint, batch-evaluated, keeping feasibility (and, for G2,
     scoring each point's G2-tuned chain)."""
@@ -54,7 +54,7 @@ def _refine(a: Pose, b: Pose, best: Waypoint, obstacles, kappa_max, d_safe, obje
 
     def value(xs: np.ndarray) -> np.ndarray:
         return scored_chains(a, b, xs[:, :3], np.exp(xs[:, 3:]), obstacles, kappa_max, d_safe, objective, second,
-                             joins)[3]
+                             joins, kappa_rate_max)[3]
 
     cur = value(x[None, :])[0]
     for _ in range(rounds):
@@ -87,14 +87,15 @@ def search_waypoint(
     objective: Objective,
     table_heading: float | None,
     joins: Joins = Joins(),
+    kappa_rate_max: float | None = None,
 ) -> Waypoint | None:
     """The best feasible waypoint for a -> b around ``obstacle`` (first half
     checked against ``obstacles``, second against ``obstacle``), or None."""
     wps, ks = _candidates(obstacle, d_safe, table_heading)
     wps, ks, feasible, value, _ = scored_chains(a, b, wps, ks, obstacles, kappa_max, d_safe, objective, [obstacle],
-                                                joins)
+                                                joins, kappa_rate_max)
     if not feasible.any():
         return None
     j = int(np.argmin(value))
     best = (float(wps[j, 0]), float(wps[j, 1]), float(wps[j, 2]), ks[j])
-    return _refine(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle], joins)
+    return _refine(a, b, best, obstacles, kappa_max, d_safe, objective, [obstacle], joins, kappa_rate_max)

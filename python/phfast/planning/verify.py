@@ -43,6 +43,7 @@ __all__ = [
     "CONTINUITIES",
     "default_continuity",
     "check_start_curvature",
+    "check_kappa_rate_max",
     "holds_g2",
     "start_curvature_error",
     "curvature_jumps",
@@ -159,13 +160,15 @@ def check_path(
     d_safe: float,
     continuity: str = "G1",
     start_curvature: float | None = None,
+    kappa_rate_max: float | None = None,
 ) -> tuple[bool, str | None, float]:
     """Whether ``path`` (a ``PHPath`` or ``PHQuintic``) keeps ``d_safe`` (m)
     from every obstacle and obeys ``kappa_max`` (1/m, None for no bound),
     with curvature-continuous joins if ``continuity="G2"`` and, when
     ``start_curvature`` (1/m) is given, that curvature at its start (to the
-    same G2 tolerance): ``(ok, reason, min_clearance)``. Arguments are
-    validated."""
+    same G2 tolerance), and ``|dkappa/ds| <= kappa_rate_max`` (1/m^2, None
+    for no bound; a curvature step at a join is an unbounded rate):
+    ``(ok, reason, min_clearance)``. Arguments are validated."""
     if isinstance(path, PHQuintic):
         path = PHPath([path])
     if not isinstance(path, PHPath):
@@ -173,7 +176,13 @@ def check_path(
     k, d = args.check_bounds(kappa_max, d_safe)
     args.check_choice(continuity, "continuity", CONTINUITIES)
     kappa0 = check_start_curvature(start_curvature, continuity)
-    return verdict(path, args.as_obstacles(obstacles), k, d, continuity, kappa0)
+    rate = check_kappa_rate_max(kappa_rate_max)
+    return verdict(path, args.as_obstacles(obstacles), k, d, continuity, kappa0, rate)
+
+
+def check_kappa_rate_max(kappa_rate_max: Any) -> float | None:
+    """``kappa_rate_max`` validated: None, or finite and > 0 (1/m^2)."""
+    return args.check_positive(kappa_rate_max, "kappa_rate_max", allow_none=True)
 
 
 def check_start_curvature(start_curvature: Any, continuity: str) -> float | None:
@@ -189,7 +198,7 @@ def check_start_curvature(start_curvature: Any, continuity: str) -> float | None
 
 def verdict(
     path: PHPath, obstacles: Sequence[Obstacle], kappa_max: float | None, d_safe: float, continuity: str = "G1",
-    start_curvature: float | None = None,
+    start_curvature: float | None = None, kappa_rate_max: float | None = None,
 ) -> tuple[bool, str | None, float]:
     """:func:`check_path` without the argument checks (the planners' inner loops)."""
     if continuity == "G2" and len(path.segments) > 1:
@@ -208,6 +217,12 @@ def verdict(
         return False, f"clearance {clearance:.6g} m < d_safe {d_safe:.6g} m", clearance
     if kappa_max is not None and not kappa_mask(np.array([path.max_curvature]), kappa_max)[0]:
         return False, f"max curvature {path.max_curvature:.6g} 1/m > kappa_max {kappa_max:.6g} 1/m", clearance
+    if kappa_rate_max is not None:
+        if len(path.segments) > 1 and np.max(np.abs(curvature_jumps(path))) > _g2_tolerance(path):
+            return False, "the curvature steps at a join (an unbounded rate): kappa_rate_max needs G2 joins", clearance
+        rate = path.max_curvature_rate
+        if not kappa_mask(np.array([rate]), kappa_rate_max)[0]:
+            return False, f"max curvature rate {rate:.6g} 1/m^2 > kappa_rate_max {kappa_rate_max:.6g} 1/m^2", clearance
     return True, None, clearance
 
 

@@ -18,7 +18,7 @@ from .chains import Objective, join
 from .continuity import chain_of, g2_poses
 from .insertion import Problem, plan_by_insertion
 from .result import PlanResult, make_result
-from .verify import blocked_end, check_start_curvature, default_continuity
+from .verify import blocked_end, check_kappa_rate_max, check_start_curvature, default_continuity
 
 __all__ = ["RULES", "DEFAULT_RULE", "Rule", "plan_waypoint"]
 
@@ -31,7 +31,7 @@ RULES: tuple[str, ...] = ("paper", "extended", "tangent", "search", "auto")
 DEFAULT_RULE: Rule = "auto"
 
 def _problem(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints, case,
-             continuity, start_curvature) -> Problem:
+             continuity, start_curvature, kappa_rate_max) -> Problem:
     """The arguments of :func:`plan_waypoint`, validated, as a :class:`Problem`."""
     v.check_choice(rule, "rule", RULES)
     continuity = default_continuity(continuity, rule)
@@ -45,9 +45,10 @@ def _problem(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, m
     if case is not None and not isinstance(case, CaseInfo):
         raise TypeError(f"case must be a CaseInfo or None, got {v.describe(case)}")
     kappa0 = check_start_curvature(start_curvature, continuity)
+    rate = check_kappa_rate_max(kappa_rate_max)
     assert it is not None  # allow_none=False
     return Problem(s, g, tuple(v.as_obstacles(obstacles)), k, d, mode, objective, it, nw, case or classify(s, g, mode),
-                   continuity, kappa0)
+                   continuity, kappa0, rate)
 
 
 def plan_waypoint(
@@ -65,6 +66,7 @@ def plan_waypoint(
     case: CaseInfo | None = None,
     continuity: str | None = None,
     start_curvature: float | None = None,
+    kappa_rate_max: float | None = None,
 ) -> PlanResult:
     """The waypoint method: one intermediate pose per blocking obstacle
     (the first obstacle the path meets, then the next), two PH quintics
@@ -82,10 +84,12 @@ def plan_waypoint(
     silently G1) or ``"G1"`` (the paper: tangent-continuous joins; the
     default of ``rule="paper"``, the paper's literal procedure).
     ``start_curvature`` (1/m, signed, G2 only): the curvature the path must
-    start with, e.g. the vehicle's own when re-planning in flight."""
+    start with, e.g. the vehicle's own when re-planning in flight.
+    ``kappa_rate_max`` (1/m^2): a bound on ``|dkappa/ds|``, searched under
+    (see :func:`~phfast.planning.plan`)."""
     rule = DEFAULT_RULE if rule is None else rule
     pb = _problem(start, goal, obstacles, kappa_max, d_safe, rule, mode, objective, max_iterations, max_waypoints,
-                  case, continuity, start_curvature)
+                  case, continuity, start_curvature, kappa_rate_max)
     blocked = blocked_end(pb.start, pb.goal, pb.obstacles, pb.d_safe)
     if blocked is not None:
         return make_result(None, pb.obstacles, pb.kappa_max, pb.d_safe, "waypoint", pb.case, reason=blocked, rule=rule,
@@ -139,7 +143,7 @@ def _g2_from_g1(pb: Problem, rule: str) -> PlanResult:
     iterations = 0
     for m in G2_MARGINS:
         wide = pb.d_safe * m if pb.d_safe > 0 else (m - 1.0) * 0.01 * scale
-        g1 = _by_rule(pb.with_(d_safe=wide, continuity="G1", start_curvature=None), rule)
+        g1 = _by_rule(pb.with_(d_safe=wide, continuity="G1", start_curvature=None, kappa_rate_max=None), rule)
         iterations += g1.iterations
         if not g1.feasible or g1.path is None:
             continue
@@ -149,6 +153,7 @@ def _g2_from_g1(pb: Problem, rule: str) -> PlanResult:
         path = join(*tuned)
         if pb.check(path):
             return make_result(path, pb.obstacles, pb.kappa_max, pb.d_safe, "waypoint", pb.case, tuned[0][1:-1],
-                               iterations, [*g1.stages, path], None, rule, "G2", start_curvature=pb.start_curvature)
+                               iterations, [*g1.stages, path], None, rule, "G2", start_curvature=pb.start_curvature,
+                               kappa_rate_max=pb.kappa_rate_max)
     return make_result(None, pb.obstacles, pb.kappa_max, pb.d_safe, "waypoint", pb.case, (), iterations, (),
                        "no wider-margin G1 plan could be tuned to G2", rule, "G2")
