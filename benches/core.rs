@@ -149,6 +149,9 @@ fn bench_batch(c: &mut Criterion) {
     g.bench_with_input(BenchmarkId::new("max_curvatures", n), &n, |b, _| {
         b.iter(|| batch::max_curvatures(black_box(&curves)))
     });
+    g.bench_with_input(BenchmarkId::new("max_curvature_rates", n), &n, |b, _| {
+        b.iter(|| batch::max_curvature_rates(black_box(&curves)))
+    });
     g.bench_with_input(BenchmarkId::new("rotation_indices", n), &n, |b, _| {
         b.iter(|| batch::rotation_indices(black_box(&curves)))
     });

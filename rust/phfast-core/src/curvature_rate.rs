@@ -85,6 +85,30 @@ impl CurvatureRateEval {
     }
 }
 
+/// A cheap sufficient condition for [`PlanarPH::is_regular`]: `w(t)` is a
+/// convex combination of the generators (Bernstein weights), so `min |w(t)|`
+/// over [0, 1] is at least the distance from the origin to their triangle.
+/// True when the origin lies outside it (signs of the accurate `crosses`
+/// `[c01, c02, c12]` not all alike) by at least `1e-6 max |w_k|`, far above
+/// [`crate::quintic::SINGULAR_RATIO`] and round-off; otherwise undecided
+/// (false), and the exact test decides.
+fn certainly_regular(w: &[C; 3], crosses: &[f64; 3]) -> bool {
+    let [c01, c02, c12] = *crosses;
+    let c20 = -c02;
+    if (c01 >= 0.0 && c12 >= 0.0 && c20 >= 0.0) || (c01 <= 0.0 && c12 <= 0.0 && c20 <= 0.0) {
+        return false; // the origin may be inside or on the triangle (or the generators are collinear)
+    }
+    let seg_dist2 = |a: C, b: C| {
+        let d = b - a;
+        let dd = d.norm_sqr();
+        let s = if dd > 0.0 { (-(a.conj() * d).re / dd).clamp(0.0, 1.0) } else { 0.0 };
+        (a + d * s).norm_sqr()
+    };
+    let dist2 = seg_dist2(w[0], w[1]).min(seg_dist2(w[1], w[2])).min(seg_dist2(w[2], w[0]));
+    let scale2 = w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
+    dist2 >= 1e-12 * scale2
+}
+
 /// `P = M' sigma - 4 M sigma'` in power form (lowest first) from the power
 /// forms of `N` and `sigma`.
 fn critical_polynomial(der: &Derived) -> [f64; 9] {
@@ -127,13 +151,13 @@ impl PlanarPH {
     /// the two values kept — both are values of the curve's own rate, so
     /// the polish can only bring the result closer to the maximum.
     pub fn max_curvature_rate(&self) -> (f64, f64) {
-        if !self.is_regular() {
+        let eval = CurvatureRateEval::new(&self.w);
+        if !(certainly_regular(&eval.wn, &eval.crosses) || self.is_regular()) {
             if self.is_straight() {
                 return (0.0, 0.0);
             }
             return (f64::INFINITY, least_speed_param(&self.derived()));
         }
-        let eval = CurvatureRateEval::new(&self.w);
         // P of the normalised curve (same roots): its coefficients, of the
         // order |w|^10, stay in range for every accepted curve size.
         let p = critical_polynomial(&PlanarPH { p0: C::new(0.0, 0.0), w: eval.wn }.derived());
@@ -263,6 +287,37 @@ mod tests {
         assert_eq!(v, f64::INFINITY);
         assert!((t - 0.5).abs() < 0.1, "{t}");
         assert_eq!(cusp.curvature_rate(0.5), f64::INFINITY);
+    }
+
+    #[test]
+    fn certainly_regular_implies_is_regular() {
+        // Deterministic LCG: random generators, near-stops and collinear ones.
+        let mut s: u64 = 99;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let (mut certified, mut total) = (0, 0);
+        for i in 0..20_000 {
+            let mut w: [C; 3] = std::array::from_fn(|_| C::new(rnd(), rnd()));
+            if i % 3 == 1 {
+                // w(t0) = 0 up to a tiny offset: through (or next to) a stop
+                let t0 = 0.5 * (rnd() + 1.0);
+                let (s0, off) = (1.0 - t0, C::new(rnd(), rnd()) * 10f64.powf(-12.0 * rnd().abs()));
+                w[1] = (off - w[0] * (s0 * s0) - w[2] * (t0 * t0)) / (2.0 * s0 * t0);
+            } else if i % 3 == 2 {
+                let u = w[0];
+                w = [u * rnd(), u * rnd(), u * rnd()];
+            }
+            let Ok(c) = PlanarPH::new(C::new(0.0, 0.0), w) else { continue };
+            let eval = CurvatureRateEval::new(&c.w);
+            total += 1;
+            if certainly_regular(&eval.wn, &eval.crosses) {
+                certified += 1;
+                assert!(c.is_regular(), "{:?}", c.w);
+            }
+        }
+        assert!(certified > total / 4 && certified < total, "{certified} of {total}");
     }
 
     #[test]
