@@ -70,7 +70,11 @@ impl CurvatureRateEval {
     /// Signed `dkappa/ds` (1/m^2) at `t`; `+inf` at a stationary point (as
     /// the curvature there), `±inf` where it exceeds f64's range.
     pub fn at(&self, t: f64) -> f64 {
-        let f = self.factors(t);
+        self.rate_of(&self.factors(t))
+    }
+
+    /// [`at`](Self::at) from the factors at `t`.
+    fn rate_of(&self, f: &Factors) -> f64 {
         let s2 = f.sigma * f.sigma;
         let s4 = s2 * s2;
         if !(s4 > 0.0) {
@@ -163,25 +167,33 @@ impl PlanarPH {
         let p = critical_polynomial(&PlanarPH { p0: C::new(0.0, 0.0), w: eval.wn }.derived());
         let dp: [f64; 8] = std::array::from_fn(|k| (k + 1) as f64 * p[k + 1]);
         let mut best = (eval.at(0.0).abs(), 0.0);
-        let mut consider = |t: f64| {
-            let v = eval.at(t).abs();
+        let mut consider = |t: f64, f: &Factors| {
+            let v = eval.rate_of(f).abs();
             if v > best.0 {
                 best = (v, t);
             }
         };
-        consider(1.0);
+        consider(1.0, &eval.factors(1.0));
         for &root in poly::roots_in(&p, 0.0, 1.0).as_slice() {
-            consider(root);
+            // The factors at `t` serve both its value and its Newton step.
             let mut t = root;
-            for _ in 0..3 {
+            let mut f = eval.factors(t);
+            consider(t, &f);
+            for step in 0..3 {
+                if step > 0 {
+                    f = eval.factors(t);
+                }
                 let slope = poly::eval(&dp, t);
-                let next = t - eval.factors(t).p / slope;
+                let next = t - f.p / slope;
                 if !(slope != 0.0 && (0.0..=1.0).contains(&next)) || next == t {
                     break;
                 }
                 t = next;
+                if step == 2 {
+                    f = eval.factors(t);
+                }
             }
-            consider(t);
+            consider(t, &f);
         }
         best
     }
