@@ -250,13 +250,17 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
         b[k] = acc;
     }
     let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut found = Roots::new();
+    let mut pending = Pending::new();
     if b[0] == 0.0 {
-        found.push(0.0);
+        pending.push(Item::At(0.0));
     }
-    isolate(&q, &b, 0.0, 1.0, scale, 0, &mut found);
+    isolate(&q, &b, 0.0, 1.0, scale, 0, &mut pending);
     if b[n] == 0.0 {
-        found.push(1.0);
+        pending.push(Item::At(1.0));
+    }
+    let mut found = Roots::new();
+    for x in refine_all(&q, &pending) {
+        found.push(x);
     }
     found.vals[..found.len].sort_by(|x, y| x.total_cmp(y));
     for &u in found.as_slice() {
@@ -267,7 +271,15 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
 /// Recursive Descartes isolation of the roots of the Bernstein polynomial
 /// `bb` on `[u0, u1]`; `qs` is the same polynomial in power form on [0, 1],
 /// used to refine.
-fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale: f64, depth: u32, found: &mut Roots) {
+fn isolate<const K: usize>(
+    qs: &[f64; K],
+    bb: &[f64; K],
+    u0: f64,
+    u1: f64,
+    scale: f64,
+    depth: u32,
+    found: &mut Pending,
+) {
     let n = K - 1;
     let var = variations(bb);
     if var == 0 {
@@ -282,7 +294,7 @@ fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale
         // Exactly one root in the open interval; the sign just inside the
         // left end is that of the first non-zero coefficient.
         let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
-        found.push(refine(qs, u0, u1, first < 0.0));
+        found.push(Item::Bracket { a: u0, b: u1, rising: first < 0.0 });
         return;
     }
     if !splittable {
@@ -290,7 +302,7 @@ fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale
         // if the polynomial is at round-off level there.
         let m = 0.5 * (u0 + u1);
         if eval(qs, m).abs() <= 1e-10 * scale {
-            found.push(m);
+            found.push(Item::At(m));
         }
         return;
     }
@@ -307,44 +319,142 @@ fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale
     }
     let m = 0.5 * (u0 + u1);
     if left[n] == 0.0 {
-        found.push(m);
+        found.push(Item::At(m));
     }
     isolate(qs, &left, u0, m, scale, depth + 1, found);
     isolate(qs, &right, m, u1, scale, depth + 1, found);
 }
 
-/// The unique root of `p` in (a, b), where `p` rises through it (`rising`)
-/// or falls: Newton steps from the secant point, kept inside a shrinking
-/// bracket (bisection whenever Newton would leave it).
-fn refine(p: &[f64], mut a: f64, mut b: f64, rising: bool) -> f64 {
-    let fa = eval(p, a);
-    let fb = eval(p, b);
-    let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
-    // A secant point hugging an end (one end value near zero) would let
-    // round-off steer Newton onto that end: start from the middle instead.
-    let margin = 1e-3 * (b - a);
-    if !(x > a + margin && x < b - margin) {
-        x = 0.5 * (a + b);
+/// A root found by isolation: exactly, or as the unique root in a bracket.
+#[derive(Debug, Clone, Copy)]
+enum Item {
+    At(f64),
+    Bracket { a: f64, b: f64, rising: bool },
+}
+
+/// Items in the order isolation finds them. Disjoint open brackets and
+/// exact points each hold a distinct root and clusters at least two, so
+/// there are at most `1.5 MAX_DEGREE` (+2 end points) of them.
+struct Pending {
+    items: [Item; 2 * MAX_DEGREE],
+    len: usize,
+}
+
+impl Pending {
+    fn new() -> Self {
+        Pending { items: [Item::At(0.0); 2 * MAX_DEGREE], len: 0 }
     }
+    fn push(&mut self, item: Item) {
+        if self.len < self.items.len() {
+            self.items[self.len] = item;
+            self.len += 1;
+        }
+    }
+}
+
+/// Per-bracket state of [`refine_all`].
+#[derive(Clone, Copy)]
+struct Lane {
+    a: f64,
+    b: f64,
+    x: f64,
+    rising: bool,
+    done: bool,
+}
+
+/// The roots of `pending` in order: exact points as they are, each bracket
+/// refined to the unique root of `p` in (a, b), where `p` rises through it
+/// (`rising`) or falls. Newton steps from the secant point, kept inside a
+/// shrinking bracket (bisection whenever Newton would leave it); all
+/// brackets advance in lockstep, so that their independent evaluations
+/// overlap (each bracket takes exactly the steps it would alone).
+fn refine_all<const K: usize>(p: &[f64; K], pending: &Pending) -> impl Iterator<Item = f64> {
+    let items = &pending.items[..pending.len];
+    let mut lanes = [Lane { a: 0.0, b: 0.0, x: 0.0, rising: false, done: true }; 2 * MAX_DEGREE];
+    let mut out = [0.0f64; 2 * MAX_DEGREE];
+    let mut active = 0;
+    for (i, item) in items.iter().enumerate() {
+        match *item {
+            Item::At(x) => out[i] = x,
+            Item::Bracket { a, b, rising } => {
+                let (fa, fb) = (horner(p, a), horner(p, b));
+                let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+                // A secant point hugging an end (one end value near zero)
+                // would let round-off steer Newton onto that end: start
+                // from the middle instead.
+                let margin = 1e-3 * (b - a);
+                if !(x > a + margin && x < b - margin) {
+                    x = 0.5 * (a + b);
+                }
+                lanes[i] = Lane { a, b, x, rising, done: false };
+                active += 1;
+            }
+        }
+    }
+    let lanes = &mut lanes[..items.len()];
+    let mut vals = [(0.0f64, 0.0f64); 2 * MAX_DEGREE];
     for _ in 0..100 {
-        let (f, df) = eval_with_derivative(p, x);
-        if f == 0.0 {
-            return x;
+        if active == 0 {
+            break;
         }
-        if (f < 0.0) == rising {
-            a = x;
-        } else {
-            b = x;
+        for (v, l) in vals.iter_mut().zip(lanes.iter()) {
+            if !l.done {
+                *v = horner_with_derivative(p, l.x);
+            }
         }
-        let newton = x - f / df;
-        let next = if df != 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-        let tol = 2.0 * f64::EPSILON * x.abs().max(1e-300);
-        if (next - x).abs() <= tol || b - a <= tol {
-            return next;
+        for (i, l) in lanes.iter_mut().enumerate() {
+            if l.done {
+                continue;
+            }
+            let (f, df) = vals[i];
+            let x = l.x;
+            if f == 0.0 {
+                (out[i], l.done, active) = (x, true, active - 1);
+                continue;
+            }
+            if (f < 0.0) == l.rising {
+                l.a = x;
+            } else {
+                l.b = x;
+            }
+            let newton = x - f / df;
+            let next = if df != 0.0 && newton > l.a && newton < l.b { newton } else { 0.5 * (l.a + l.b) };
+            let tol = 2.0 * f64::EPSILON * x.abs().max(1e-300);
+            if (next - x).abs() <= tol || l.b - l.a <= tol {
+                (out[i], l.done, active) = (next, true, active - 1);
+                continue;
+            }
+            l.x = next;
         }
-        x = next;
     }
-    x
+    for (i, l) in lanes.iter().enumerate() {
+        if !l.done {
+            out[i] = l.x;
+        }
+    }
+    out.into_iter().take(items.len())
+}
+
+/// [`eval`] of a fixed-size coefficient array (same operations).
+#[inline(always)]
+fn horner<const K: usize>(c: &[f64; K], x: f64) -> f64 {
+    let mut acc = 0.0;
+    for &ci in c.iter().rev() {
+        acc = acc * x + ci;
+    }
+    acc
+}
+
+/// [`eval_with_derivative`] of a fixed-size coefficient array.
+#[inline(always)]
+fn horner_with_derivative<const K: usize>(c: &[f64; K], x: f64) -> (f64, f64) {
+    let mut p = 0.0;
+    let mut dp = 0.0;
+    for &ci in c.iter().rev() {
+        dp = dp * x + p;
+        p = p * x + ci;
+    }
+    (p, dp)
 }
 
 #[cfg(test)]
