@@ -70,7 +70,11 @@ impl CurvatureRateEval {
     /// Signed `dkappa/ds` (1/m^2) at `t`; `+inf` at a stationary point (as
     /// the curvature there), `±inf` where it exceeds f64's range.
     pub fn at(&self, t: f64) -> f64 {
-        let f = self.factors(t);
+        self.rate_of(&self.factors(t))
+    }
+
+    /// [`at`](Self::at) from the factors at `t`.
+    fn rate_of(&self, f: &Factors) -> f64 {
         let s2 = f.sigma * f.sigma;
         let s4 = s2 * s2;
         if !(s4 > 0.0) {
@@ -83,6 +87,30 @@ impl CurvatureRateEval {
             rate.signum() * f64::INFINITY
         }
     }
+}
+
+/// A cheap sufficient condition for [`PlanarPH::is_regular`]: `w(t)` is a
+/// convex combination of the generators (Bernstein weights), so `min |w(t)|`
+/// over [0, 1] is at least the distance from the origin to their triangle.
+/// True when the origin lies outside it (signs of the accurate `crosses`
+/// `[c01, c02, c12]` not all alike) by at least `1e-6 max |w_k|`, far above
+/// [`crate::quintic::SINGULAR_RATIO`] and round-off; otherwise undecided
+/// (false), and the exact test decides.
+fn certainly_regular(w: &[C; 3], crosses: &[f64; 3]) -> bool {
+    let [c01, c02, c12] = *crosses;
+    let c20 = -c02;
+    if (c01 >= 0.0 && c12 >= 0.0 && c20 >= 0.0) || (c01 <= 0.0 && c12 <= 0.0 && c20 <= 0.0) {
+        return false; // the origin may be inside or on the triangle (or the generators are collinear)
+    }
+    let seg_dist2 = |a: C, b: C| {
+        let d = b - a;
+        let dd = d.norm_sqr();
+        let s = if dd > 0.0 { (-(a.conj() * d).re / dd).clamp(0.0, 1.0) } else { 0.0 };
+        (a + d * s).norm_sqr()
+    };
+    let dist2 = seg_dist2(w[0], w[1]).min(seg_dist2(w[1], w[2])).min(seg_dist2(w[2], w[0]));
+    let scale2 = w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
+    dist2 >= 1e-12 * scale2
 }
 
 /// `P = M' sigma - 4 M sigma'` in power form (lowest first) from the power
@@ -127,37 +155,45 @@ impl PlanarPH {
     /// the two values kept — both are values of the curve's own rate, so
     /// the polish can only bring the result closer to the maximum.
     pub fn max_curvature_rate(&self) -> (f64, f64) {
-        if !self.is_regular() {
+        let eval = CurvatureRateEval::new(&self.w);
+        if !(certainly_regular(&eval.wn, &eval.crosses) || self.is_regular()) {
             if self.is_straight() {
                 return (0.0, 0.0);
             }
             return (f64::INFINITY, least_speed_param(&self.derived()));
         }
-        let eval = CurvatureRateEval::new(&self.w);
         // P of the normalised curve (same roots): its coefficients, of the
         // order |w|^10, stay in range for every accepted curve size.
         let p = critical_polynomial(&PlanarPH { p0: C::new(0.0, 0.0), w: eval.wn }.derived());
         let dp: [f64; 8] = std::array::from_fn(|k| (k + 1) as f64 * p[k + 1]);
         let mut best = (eval.at(0.0).abs(), 0.0);
-        let mut consider = |t: f64| {
-            let v = eval.at(t).abs();
+        let mut consider = |t: f64, f: &Factors| {
+            let v = eval.rate_of(f).abs();
             if v > best.0 {
                 best = (v, t);
             }
         };
-        consider(1.0);
+        consider(1.0, &eval.factors(1.0));
         for &root in poly::roots_in(&p, 0.0, 1.0).as_slice() {
-            consider(root);
+            // The factors at `t` serve both its value and its Newton step.
             let mut t = root;
-            for _ in 0..3 {
+            let mut f = eval.factors(t);
+            consider(t, &f);
+            for step in 0..3 {
+                if step > 0 {
+                    f = eval.factors(t);
+                }
                 let slope = poly::eval(&dp, t);
-                let next = t - eval.factors(t).p / slope;
+                let next = t - f.p / slope;
                 if !(slope != 0.0 && (0.0..=1.0).contains(&next)) || next == t {
                     break;
                 }
                 t = next;
+                if step == 2 {
+                    f = eval.factors(t);
+                }
             }
-            consider(t);
+            consider(t, &f);
         }
         best
     }
@@ -263,6 +299,37 @@ mod tests {
         assert_eq!(v, f64::INFINITY);
         assert!((t - 0.5).abs() < 0.1, "{t}");
         assert_eq!(cusp.curvature_rate(0.5), f64::INFINITY);
+    }
+
+    #[test]
+    fn certainly_regular_implies_is_regular() {
+        // Deterministic LCG: random generators, near-stops and collinear ones.
+        let mut s: u64 = 99;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let (mut certified, mut total) = (0, 0);
+        for i in 0..20_000 {
+            let mut w: [C; 3] = std::array::from_fn(|_| C::new(rnd(), rnd()));
+            if i % 3 == 1 {
+                // w(t0) = 0 up to a tiny offset: through (or next to) a stop
+                let t0 = 0.5 * (rnd() + 1.0);
+                let (s0, off) = (1.0 - t0, C::new(rnd(), rnd()) * 10f64.powf(-12.0 * rnd().abs()));
+                w[1] = (off - w[0] * (s0 * s0) - w[2] * (t0 * t0)) / (2.0 * s0 * t0);
+            } else if i % 3 == 2 {
+                let u = w[0];
+                w = [u * rnd(), u * rnd(), u * rnd()];
+            }
+            let Ok(c) = PlanarPH::new(C::new(0.0, 0.0), w) else { continue };
+            let eval = CurvatureRateEval::new(&c.w);
+            total += 1;
+            if certainly_regular(&eval.wn, &eval.crosses) {
+                certified += 1;
+                assert!(c.is_regular(), "{:?}", c.w);
+            }
+        }
+        assert!(certified > total / 4 && certified < total, "{certified} of {total}");
     }
 
     #[test]

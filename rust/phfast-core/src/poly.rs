@@ -8,6 +8,10 @@
 //! the polynomial touches zero at a critical point (|p| below a tolerance
 //! scaled by the coefficients).
 
+mod bernstein;
+
+use bernstein::bernstein_roots;
+
 /// Highest degree handled (clearance against circles needs degree 9).
 pub const MAX_DEGREE: usize = 12;
 
@@ -167,21 +171,6 @@ pub fn power_to_bernstein(c: &[f64], n: usize) -> Vec<f64> {
     (0..=n).map(|k| (0..=k).map(|j| PASCAL[k][j] / PASCAL[n][j] * q[j]).sum()).collect()
 }
 
-/// Sign changes in a coefficient list, zeros skipped.
-fn variations(b: &[f64]) -> usize {
-    let mut v = 0;
-    let mut last = 0.0f64;
-    for &x in b {
-        if x != 0.0 {
-            if last != 0.0 && (x < 0.0) != (last < 0.0) {
-                v += 1;
-            }
-            last = x;
-        }
-    }
-    v
-}
-
 /// Pascal's triangle up to MAX_DEGREE, built at compile time.
 const PASCAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
     let mut t = [[0.0f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
@@ -197,155 +186,6 @@ const PASCAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
     }
     t
 };
-
-fn bernstein_roots(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
-    // Monomorphised per degree so the small loops unroll and the arrays
-    // copied at each subdivision are exactly as long as needed.
-    match p.len() {
-        4 => bernstein_roots_n::<4>(p, lo, hi, out),
-        5 => bernstein_roots_n::<5>(p, lo, hi, out),
-        6 => bernstein_roots_n::<6>(p, lo, hi, out),
-        7 => bernstein_roots_n::<7>(p, lo, hi, out),
-        8 => bernstein_roots_n::<8>(p, lo, hi, out),
-        9 => bernstein_roots_n::<9>(p, lo, hi, out),
-        10 => bernstein_roots_n::<10>(p, lo, hi, out),
-        11 => bernstein_roots_n::<11>(p, lo, hi, out),
-        12 => bernstein_roots_n::<12>(p, lo, hi, out),
-        _ => bernstein_roots_n::<{ MAX_DEGREE + 1 }>(p, lo, hi, out),
-    }
-}
-
-/// `K` = degree + 1 coefficients.
-fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
-    let n = K - 1;
-    let h = hi - lo;
-    // Taylor shift and scale to u in [0, 1]: q(u) = p(lo + h u).
-    let mut q = [0.0f64; K];
-    q.copy_from_slice(&p[..K]);
-    if lo != 0.0 {
-        for i in 0..n {
-            for j in (i..n).rev() {
-                q[j] += lo * q[j + 1];
-            }
-        }
-    }
-    if h != 1.0 {
-        let mut hk = 1.0;
-        for qk in q.iter_mut() {
-            *qk *= hk;
-            hk *= h;
-        }
-    }
-    // Power -> Bernstein on [0, 1]: b_k = sum_j C(k,j)/C(n,j) q_j.
-    let mut qn = [0.0f64; K];
-    for j in 0..K {
-        qn[j] = q[j] / PASCAL[n][j];
-    }
-    let mut b = [0.0f64; K];
-    for k in 0..K {
-        let mut acc = 0.0;
-        for j in 0..=k {
-            acc += PASCAL[k][j] * qn[j];
-        }
-        b[k] = acc;
-    }
-    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut found = Roots::new();
-    if b[0] == 0.0 {
-        found.push(0.0);
-    }
-    isolate(&q, &b, 0.0, 1.0, scale, 0, &mut found);
-    if b[n] == 0.0 {
-        found.push(1.0);
-    }
-    found.vals[..found.len].sort_by(|x, y| x.total_cmp(y));
-    for &u in found.as_slice() {
-        out.push(lo + h * u);
-    }
-}
-
-/// Recursive Descartes isolation of the roots of the Bernstein polynomial
-/// `bb` on `[u0, u1]`; `qs` is the same polynomial in power form on [0, 1],
-/// used to refine.
-fn isolate<const K: usize>(qs: &[f64; K], bb: &[f64; K], u0: f64, u1: f64, scale: f64, depth: u32, found: &mut Roots) {
-    let n = K - 1;
-    let var = variations(bb);
-    if var == 0 {
-        return;
-    }
-    // A near-zero end value makes the sign there unreliable (a root at or
-    // next to the end): split until the isolated root is away from it.
-    let tiny = 1e-12 * scale;
-    let end_near_zero = bb[0].abs() <= tiny || bb[n].abs() <= tiny;
-    let splittable = u1 - u0 > 1e-9 && depth < 60;
-    if var == 1 && (!end_near_zero || !splittable) {
-        // Exactly one root in the open interval; the sign just inside the
-        // left end is that of the first non-zero coefficient.
-        let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
-        found.push(refine(qs, u0, u1, first < 0.0));
-        return;
-    }
-    if !splittable {
-        // A cluster of roots narrower than the resolution: one at its middle
-        // if the polynomial is at round-off level there.
-        let m = 0.5 * (u0 + u1);
-        if eval(qs, m).abs() <= 1e-10 * scale {
-            found.push(m);
-        }
-        return;
-    }
-    // de Casteljau split at the middle.
-    let mut left = [0.0f64; K];
-    let mut right = [0.0f64; K];
-    let mut w = *bb;
-    for r in 0..K {
-        left[r] = w[0];
-        right[n - r] = w[n - r];
-        for i in 0..n - r {
-            w[i] = 0.5 * (w[i] + w[i + 1]);
-        }
-    }
-    let m = 0.5 * (u0 + u1);
-    if left[n] == 0.0 {
-        found.push(m);
-    }
-    isolate(qs, &left, u0, m, scale, depth + 1, found);
-    isolate(qs, &right, m, u1, scale, depth + 1, found);
-}
-
-/// The unique root of `p` in (a, b), where `p` rises through it (`rising`)
-/// or falls: Newton steps from the secant point, kept inside a shrinking
-/// bracket (bisection whenever Newton would leave it).
-fn refine(p: &[f64], mut a: f64, mut b: f64, rising: bool) -> f64 {
-    let fa = eval(p, a);
-    let fb = eval(p, b);
-    let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
-    // A secant point hugging an end (one end value near zero) would let
-    // round-off steer Newton onto that end: start from the middle instead.
-    let margin = 1e-3 * (b - a);
-    if !(x > a + margin && x < b - margin) {
-        x = 0.5 * (a + b);
-    }
-    for _ in 0..100 {
-        let (f, df) = eval_with_derivative(p, x);
-        if f == 0.0 {
-            return x;
-        }
-        if (f < 0.0) == rising {
-            a = x;
-        } else {
-            b = x;
-        }
-        let newton = x - f / df;
-        let next = if df != 0.0 && newton > a && newton < b { newton } else { 0.5 * (a + b) };
-        let tol = 2.0 * f64::EPSILON * x.abs().max(1e-300);
-        if (next - x).abs() <= tol || b - a <= tol {
-            return next;
-        }
-        x = next;
-    }
-    x
-}
 
 #[cfg(test)]
 mod tests {
