@@ -9,6 +9,8 @@ re-sampling of the path against the obstacles' own distance functions.
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +19,9 @@ import phfast
 from phfast import _core
 from phfast.experiments import paper_scenario
 from phfast.planning.verify import G2_RTOL, curvature_jump, curvature_jumps
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+import planning_scenes  # noqa: E402  (the benchmark's scene generator, shared)
 
 from conftest import assert_g2_joins as _check_g2, end_curvature_from_cps as _end_curvature_from_cps, ref_cps_of
 
@@ -156,20 +161,7 @@ def test_g2_with_an_obstacle_near_the_start():
     assert _dense_clearance(r.path, obs) >= 1.0 - 1e-6
 
 
-def _several_obstacles(seed: int):
-    """2-4 circles and rectangles spread along a 30-80 m chord."""
-    rng = np.random.default_rng(seed)
-    length = rng.uniform(30, 80)
-    goal = (length, rng.uniform(-10, 10), rng.uniform(-0.7, 0.7))
-    start = (0.0, 0.0, rng.uniform(-0.7, 0.7))
-    n = int(rng.integers(2, 5))
-    obs = []
-    for j in range(n):
-        f = (j + 1) / (n + 1) + rng.uniform(-0.05, 0.05)
-        c = (goal[0] * f, goal[1] * f + rng.uniform(-2, 2))
-        obs.append(phfast.Circle(c, rng.uniform(1.0, 3.0)) if rng.random() < 0.5 else
-                   phfast.Rectangle(c, rng.uniform(2, 6), rng.uniform(1.5, 4), angle=rng.uniform(0, 3)))
-    return start, goal, obs
+_several_obstacles = planning_scenes.several_obstacles
 
 
 HARD_SCENES = {

@@ -95,9 +95,15 @@ def _replan_from(
     # does not. A round whose candidates come too close to another vehicle or
     # to a moving obstacle adds stand-ins for them where they are at the
     # closest approach (the space-time planner's treatment) for the next round.
+    # Holding the curvature, one attempt, the search rule (the tangent rule's
+    # waypoints rarely let a held start turn in time): a failed G2 plan from
+    # a held curvature costs 0.1-0.4 s in full, and the re-plan from the pose
+    # alone comes next.
     attempts: tuple[tuple[Method, dict[str, Any]], ...] = (
         ("auto", {}), ("waypoint", {"rule": "search"}), ("waypoint", {"rule": "extended"})
     )
+    if start_curvature is not None:
+        attempts = (("waypoint", {"rule": "search"}),)
     standins: list[Obstacle] = []
     for _round in range(_REPLAN_ROUNDS):
         new_standins: list[Obstacle] = []
