@@ -5,8 +5,9 @@ certified checks of the flown swarm.
 current leg within ``sensor_range`` of each pop-up it has not seen yet,
 earliest first. A detected pop-up that keeps ``d_safe`` from the rest of the
 vehicle's leg changes nothing; otherwise that vehicle alone re-plans from
-its pose there (:func:`_replan`: G1 at the switch, the common arrival time
-kept, moving obstacles and the separation to every other vehicle
+its pose there (:func:`_replan`: G2 at the switch, its curvature held, or
+G1 with the step in the event when no path holds it; the common arrival
+time kept, moving obstacles and the separation to every other vehicle
 re-checked), or, with ``replan=False`` or no re-plan found, flies on and the
 flight is infeasible.
 
