@@ -12,9 +12,9 @@
 //! tuned curve is what `from_poses` returns.
 
 use crate::batch::map_indexed;
-use crate::complex;
-use crate::g2_start::with_start_curvature;
-use crate::hermite::{from_poses_all, select_index, Pose, Select};
+use crate::g2_eval::{on_branch, solve_from_zero, Ends, Memo};
+use crate::g2_start::with_start_curvature_in;
+use crate::hermite::Pose;
 use crate::quintic::PlanarPH;
 
 /// A tuned magnitude stays within this factor of the starting one.
@@ -35,24 +35,6 @@ pub fn end_curvature_signed(curve: &PlanarPH, end: End) -> f64 {
     curve.curvature(if end == End::Start { 0.0 } else { 1.0 })
 }
 
-/// The quintic from `start` to `goal` with magnitudes `k0`, `k1` on branch
-/// `branch` of `from_poses_all`: the same operations as its Hermite solve
-/// (so the same bits) for that branch alone and without its checks, for
-/// the root searches; a solution is re-built through `from_poses_all`
-/// ([`accept`]), which checks it. None when not finite.
-fn on_branch(start: &Pose, goal: &Pose, k0: f64, k1: f64, branch: usize) -> Option<PlanarPH> {
-    let (p0, p5) = (start.position(), goal.position());
-    let (d0, d1) = (start.direction() * k0, goal.direction() * k1);
-    let w0 = complex::sqrt(d0);
-    let s2 = if branch < 2 { 1.0 } else { -1.0 };
-    let s1 = if branch % 2 == 0 { 1.0 } else { -1.0 };
-    let w2 = complex::sqrt(d1) * s2;
-    let q = complex::sqrt((p5 - p0) * 120.0 - (d0 + d1) * 15.0 + w0 * w2 * 10.0);
-    let w1 = (w0 + w2) * -0.75 + q * (0.25 * s1);
-    let c = PlanarPH { p0, w: [w0, w1, w2] };
-    c.w.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(c)
-}
-
 /// Tunes the magnitude at `end` of the segment `start -> goal` (magnitudes
 /// `k0`, `k1`, m) so that its curvature there equals `target` (1/m).
 /// Returns the tuned `(k0, k1)` and the curve, or None when no factor in
@@ -66,81 +48,47 @@ pub fn match_curvature(
     end: End,
     target: f64,
 ) -> Option<(f64, f64, PlanarPH)> {
-    let all = from_poses_all(start, goal, Some(k0), Some(k1)).ok()?;
-    let branch = select_index(&all, Select::Rotation);
+    match_in(&mut Memo::new(), start, goal, k0, k1, end, target)
+}
+
+/// [`match_curvature`], its selections remembered in `memo`.
+fn match_in(
+    memo: &mut Memo,
+    start: &Pose,
+    goal: &Pose,
+    k0: f64,
+    k1: f64,
+    end: End,
+    target: f64,
+) -> Option<(f64, f64, PlanarPH)> {
+    let (selected, branch) = memo.selected(start, goal, k0, k1)?;
+    let ends = Ends::new(start, goal);
     let chord = (goal.position() - start.position()).norm();
     let base = if end == End::Start { k0 } else { k1 };
     let build = |u: f64| {
+        if u == 0.0 {
+            // base * exp(0) is base: the selected curve, bit for bit.
+            return Some((k0, k1, selected));
+        }
         let k = base * u.exp();
         let (a, b) = if end == End::Start { (k, k1) } else { (k0, k) };
-        on_branch(start, goal, a, b, branch).map(|c| (a, b, c))
+        on_branch(&ends, a, b, branch).map(|c| (a, b, c))
     };
     let residual = |u: f64| build(u).map(|(_, _, c)| end_curvature_signed(&c, end) - target);
     let scale = target.abs().max(1.0 / chord);
     let u = solve_from_zero(residual, MAX_TUNING.ln(), G2_TOLERANCE * scale)?;
-    accept(build(u)?, start, goal, branch)
-}
-
-/// A root of `f` in `[-span, span]` near 0: the sign change nearest 0 on a
-/// growing scan, then Illinois regula falsi (superlinear, never leaving the
-/// bracket) until `|f| <= tol`. `f` may be undefined (None) at places.
-fn solve_from_zero(f: impl Fn(f64) -> Option<f64>, span: f64, tol: f64) -> Option<f64> {
-    let f0 = f(0.0)?;
-    if f0.abs() <= tol {
-        return Some(0.0);
-    }
-    const STEPS: [f64; 8] = [0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 0.85, 1.0];
-    let mut bracket = None;
-    let (mut prev_neg, mut prev_pos) = ((0.0, f0), (0.0, f0));
-    'scan: for s in STEPS {
-        for (sign, prev) in [(-1.0, &mut prev_neg), (1.0, &mut prev_pos)] {
-            let u = sign * s * span;
-            if let Some(fu) = f(u) {
-                if fu.signum() != prev.1.signum() {
-                    bracket = Some((*prev, (u, fu)));
-                    break 'scan;
-                }
-                *prev = (u, fu);
-            }
-        }
-    }
-    let ((mut ua, mut fa), (mut ub, mut fb)) = bracket?;
-    let mut side = 0;
-    for _ in 0..100 {
-        let u = (ua * fb - ub * fa) / (fb - fa);
-        let u = if u.is_finite() && u > ua.min(ub) && u < ua.max(ub) { u } else { 0.5 * (ua + ub) };
-        let fu = f(u)?;
-        if fu.abs() <= tol || (ub - ua).abs() <= 1e-15 * ua.abs().max(ub.abs()).max(1.0) {
-            return Some(u);
-        }
-        if fu.signum() == fb.signum() {
-            (ub, fb) = (u, fu);
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            (ua, fa) = (u, fu);
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    None
+    accept(memo, build(u)?, start, goal, branch)
 }
 
 /// Keeps a tuned curve only when `from_poses` would return it.
-fn accept(tuned: (f64, f64, PlanarPH), start: &Pose, goal: &Pose, branch: usize) -> Option<(f64, f64, PlanarPH)> {
-    let all = from_poses_all(start, goal, Some(tuned.0), Some(tuned.1)).ok()?;
-    (select_index(&all, Select::Rotation) == branch).then_some(tuned)
-}
-
-/// The Rotation-selected quintic and its branch index.
-fn selected(start: &Pose, goal: &Pose, k0: f64, k1: f64) -> Option<(PlanarPH, usize)> {
-    let all = from_poses_all(start, goal, Some(k0), Some(k1)).ok()?;
-    let b = select_index(&all, Select::Rotation);
-    Some((all[b], b))
+fn accept(
+    memo: &mut Memo,
+    tuned: (f64, f64, PlanarPH),
+    start: &Pose,
+    goal: &Pose,
+    branch: usize,
+) -> Option<(f64, f64, PlanarPH)> {
+    (memo.selected(start, goal, tuned.0, tuned.1)?.1 == branch).then_some(tuned)
 }
 
 /// G2 at the waypoint of a chain `a -> w -> b` with magnitudes `k` (m) =
@@ -159,34 +107,36 @@ fn selected(start: &Pose, goal: &Pose, k0: f64, k1: f64) -> Option<(PlanarPH, us
 /// closes the join without disturbing `a`). Returns the waypoint heading and
 /// magnitudes of the G2 chain, or None.
 pub fn g2_chain(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4], start_curvature: Option<f64>) -> Option<(f64, [f64; 4])> {
+    let mut memo = Memo::new();
+    let memo = &mut memo;
     let Some(kappa_a) = start_curvature else {
-        return join_at_waypoint(a, w, b, k);
+        return join_at_waypoint(memo, a, w, b, k, false);
     };
     let mut heading = w.heading;
     let mut k = k;
     for _ in 0..4 {
         let mut wp = Pose::new(w.x, w.y, heading).ok()?;
-        if let Some((k0, _, _)) = match_curvature(a, &wp, k[0], k[1], End::Start, kappa_a) {
+        if let Some((k0, _, _)) = match_in(memo, a, &wp, k[0], k[1], End::Start, kappa_a) {
             k[0] = k0;
-        } else if let Some(&(k1, _)) = with_start_curvature(a, &wp, k[0], k[1], kappa_a, MAX_TUNING).first() {
+        } else if let Some(&(k1, _)) = with_start_curvature_in(memo, a, &wp, k[0], k[1], kappa_a, MAX_TUNING).first() {
             // The start turns the other way for every start magnitude (or
             // must fly straight, kappa_a = 0, which none reaches): the
             // waypoint's magnitude is solved for instead.
             k[1] = k1;
         } else {
             // Or else the waypoint's heading moves that sign.
-            heading = start_by_heading(a, &wp, k, kappa_a)?;
+            heading = start_by_heading(memo, a, &wp, k, kappa_a)?;
             wp = Pose::new(w.x, w.y, heading).ok()?;
         }
-        let (left, _) = selected(a, &wp, k[0], k[1])?;
+        let (left, _) = memo.selected(a, &wp, k[0], k[1])?;
         // Closing the join by the right segment keeps `a` as it is.
-        if let Some((k2, _, _)) =
-            match_curvature(&wp, b, k[2], k[3], End::Start, end_curvature_signed(&left, End::Goal))
+        if let Some((k2, _, _)) = match_in(memo, &wp, b, k[2], k[3], End::Start, end_curvature_signed(&left, End::Goal))
         {
             k[2] = k2;
             return Some((heading, k));
         }
-        let (h, t) = join_at_waypoint(a, &wp, b, k)?;
+        // That same tuning is the first the waypoint join tries: skipped.
+        let (h, t) = join_at_waypoint(memo, a, &wp, b, k, true)?;
         heading = h;
         k = t;
     }
@@ -198,35 +148,52 @@ pub fn g2_chain(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4], start_curvature: Opti
 /// or, when none reaches it, by its end magnitude (closed form,
 /// [`with_start_curvature`]), within [`MAX_TUNING`]. The tuned `(k0, k1)`.
 pub fn hold_start_curvature(start: &Pose, goal: &Pose, k0: f64, k1: f64, kappa: f64) -> Option<(f64, f64)> {
-    if let Some((t0, t1, _)) = match_curvature(start, goal, k0, k1, End::Start, kappa) {
+    let memo = &mut Memo::new();
+    if let Some((t0, t1, _)) = match_in(memo, start, goal, k0, k1, End::Start, kappa) {
         return Some((t0, t1));
     }
-    with_start_curvature(start, goal, k0, k1, kappa, MAX_TUNING).first().map(|&(t1, _)| (k0, t1))
+    with_start_curvature_in(memo, start, goal, k0, k1, kappa, MAX_TUNING).first().map(|&(t1, _)| (k0, t1))
 }
 
 /// The heading of the waypoint `w` (turned by at most [`MAX_HEADING_TURN`])
 /// for which the segment `a -> w` (magnitudes `k[0]`, `k[1]`, its branch
 /// held) starts with curvature `kappa_a`; None when none does.
-fn start_by_heading(a: &Pose, w: &Pose, k: [f64; 4], kappa_a: f64) -> Option<f64> {
-    let (_, branch) = selected(a, w, k[0], k[1])?;
+fn start_by_heading(memo: &mut Memo, a: &Pose, w: &Pose, k: [f64; 4], kappa_a: f64) -> Option<f64> {
+    let (_, branch) = memo.selected(a, w, k[0], k[1])?;
     let at = |turn: f64| Pose::new(w.x, w.y, w.heading + turn).ok();
+    let (pa, ua) = (a.position(), a.direction());
     let residual = |turn: f64| {
-        let c = on_branch(a, &at(turn)?, k[0], k[1], branch)?;
+        let wt = at(turn)?;
+        let ends = Ends { p0: pa, p5: wt.position(), u0: ua, u1: wt.direction() };
+        let c = on_branch(&ends, k[0], k[1], branch)?;
         Some(end_curvature_signed(&c, End::Start) - kappa_a)
     };
     let chord = (w.position() - a.position()).norm();
     let turn = solve_from_zero(residual, MAX_HEADING_TURN, G2_TOLERANCE * kappa_a.abs().max(1.0 / chord))?;
     let wt = at(turn)?;
-    (selected(a, &wt, k[0], k[1]).map(|(_, b)| b) == Some(branch)).then_some(wt.heading)
+    (memo.selected(a, &wt, k[0], k[1]).map(|(_, b)| b) == Some(branch)).then_some(wt.heading)
 }
 
-/// [`g2_chain`] without a condition at `a`.
-fn join_at_waypoint(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4]) -> Option<(f64, [f64; 4])> {
-    let (left, bl) = selected(a, w, k[0], k[1])?;
-    let (right, br) = selected(w, b, k[2], k[3])?;
-    let by_right = match_curvature(w, b, k[2], k[3], End::Start, end_curvature_signed(&left, End::Goal))
-        .map(|(k2, _, _)| [k[0], k[1], k2, k[3]]);
-    let by_left = match_curvature(a, w, k[0], k[1], End::Goal, end_curvature_signed(&right, End::Start))
+/// [`g2_chain`] without a condition at `a`. `right_failed`: the right
+/// segment's tuning to the left's end curvature is known to fail (the
+/// caller just tried it with these same values).
+fn join_at_waypoint(
+    memo: &mut Memo,
+    a: &Pose,
+    w: &Pose,
+    b: &Pose,
+    k: [f64; 4],
+    right_failed: bool,
+) -> Option<(f64, [f64; 4])> {
+    let (left, bl) = memo.selected(a, w, k[0], k[1])?;
+    let (right, br) = memo.selected(w, b, k[2], k[3])?;
+    let by_right = if right_failed {
+        None
+    } else {
+        match_in(memo, w, b, k[2], k[3], End::Start, end_curvature_signed(&left, End::Goal))
+            .map(|(k2, _, _)| [k[0], k[1], k2, k[3]])
+    };
+    let by_left = match_in(memo, a, w, k[0], k[1], End::Goal, end_curvature_signed(&right, End::Start))
         .map(|(_, k1, _)| [k[0], k1, k[2], k[3]]);
     let by_magnitude = match (by_right, by_left) {
         (Some(r), Some(l)) => {
@@ -239,17 +206,20 @@ fn join_at_waypoint(a: &Pose, w: &Pose, b: &Pose, k: [f64; 4]) -> Option<(f64, [
         return Some((w.heading, m));
     }
     let at = |turn: f64| Pose::new(w.x, w.y, w.heading + turn).ok();
+    let (pa, ua, pb, ub) = (a.position(), a.direction(), b.position(), b.direction());
     let residual = |turn: f64| {
         let wt = at(turn)?;
-        let l = on_branch(a, &wt, k[0], k[1], bl)?;
-        let r = on_branch(&wt, b, k[2], k[3], br)?;
+        let (pw, uw) = (wt.position(), wt.direction());
+        let l = on_branch(&Ends { p0: pa, p5: pw, u0: ua, u1: uw }, k[0], k[1], bl)?;
+        let r = on_branch(&Ends { p0: pw, p5: pb, u0: uw, u1: ub }, k[2], k[3], br)?;
         Some(end_curvature_signed(&l, End::Goal) - end_curvature_signed(&r, End::Start))
     };
     let chord = (w.position() - a.position()).norm().min((b.position() - w.position()).norm());
     let scale = end_curvature_signed(&left, End::Goal).abs().max(1.0 / chord);
     let turn = solve_from_zero(residual, MAX_HEADING_TURN, G2_TOLERANCE * scale)?;
     let wt = at(turn)?;
-    let keeps = |s: &Pose, g: &Pose, k0: f64, k1: f64, br: usize| selected(s, g, k0, k1).map(|(_, x)| x) == Some(br);
+    let mut keeps =
+        |s: &Pose, g: &Pose, k0: f64, k1: f64, br: usize| memo.selected(s, g, k0, k1).map(|(_, x)| x) == Some(br);
     (keeps(a, &wt, k[0], k[1], bl) && keeps(&wt, b, k[2], k[3], br)).then_some((wt.heading, k))
 }
 
@@ -271,7 +241,7 @@ pub fn g2_chains(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hermite::from_poses;
+    use crate::hermite::{from_poses, from_poses_all, Select};
 
     fn pose(x: f64, y: f64, h: f64) -> Pose {
         Pose::new(x, y, h).unwrap()
@@ -290,7 +260,7 @@ mod tests {
             let (k0, k1) = (next() * 40.0 + 0.5, next() * 40.0 + 0.5);
             let all = from_poses_all(&s, &g, Some(k0), Some(k1)).unwrap();
             for (b, c) in all.iter().enumerate() {
-                assert_eq!(on_branch(&s, &g, k0, k1, b).unwrap(), *c, "branch {b}");
+                assert_eq!(on_branch(&Ends::new(&s, &g), k0, k1, b).unwrap(), *c, "branch {b}");
             }
         }
     }

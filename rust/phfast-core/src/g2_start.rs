@@ -14,7 +14,8 @@
 //! `mu`. Its real roots give the end magnitudes `k1 = mu^2`.
 
 use crate::complex;
-use crate::hermite::{from_poses_all, select_index, Pose, Select};
+use crate::g2_eval::Memo;
+use crate::hermite::Pose;
 use crate::poly;
 use crate::quintic::PlanarPH;
 use crate::C;
@@ -46,6 +47,19 @@ fn add(terms: &[(f64, Vec<f64>)]) -> Vec<f64> {
 /// `tuning` of `k1` (m), each as `(k1', curve)`, the curve the one
 /// `from_poses(start, goal, k0, k1')` selects (checked), nearest `k1` first.
 pub fn with_start_curvature(
+    start: &Pose,
+    goal: &Pose,
+    k0: f64,
+    k1: f64,
+    kappa: f64,
+    tuning: f64,
+) -> Vec<(f64, PlanarPH)> {
+    with_start_curvature_in(&mut Memo::new(), start, goal, k0, k1, kappa, tuning)
+}
+
+/// [`with_start_curvature`], its selections remembered in `memo`.
+pub(crate) fn with_start_curvature_in(
+    memo: &mut Memo,
     start: &Pose,
     goal: &Pose,
     k0: f64,
@@ -90,11 +104,10 @@ pub fn with_start_curvature(
             continue; // a root of the multiplied-out quartic that is no solution
         }
         // The curve the library builds from these magnitudes must be ours.
-        let Ok(all) = from_poses_all(start, goal, Some(k0), Some(k1_new)) else { continue };
-        let b = select_index(&all, Select::Rotation);
+        let Some((selected, _)) = memo.selected(start, goal, k0, k1_new) else { continue };
         let close = |q: &PlanarPH| q.w.iter().zip(&ours.w).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
-        if close(&all[b]) <= 1e-7 * (s + reach) {
-            found.push((k1_new, all[b]));
+        if close(&selected) <= 1e-7 * (s + reach) {
+            found.push((k1_new, selected));
         }
     }
     found.sort_by(|a, b| (a.0 / k1).ln().abs().total_cmp(&(b.0 / k1).ln().abs()));
@@ -104,6 +117,7 @@ pub fn with_start_curvature(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hermite::Select;
 
     fn pose(x: f64, y: f64, h: f64) -> Pose {
         Pose::new(x, y, h).unwrap()

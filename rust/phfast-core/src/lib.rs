@@ -14,6 +14,7 @@ pub mod complex;
 pub mod curvature_rate;
 pub mod error;
 pub mod g2;
+mod g2_eval;
 pub mod g2_start;
 pub mod geometry;
 pub mod grid;
