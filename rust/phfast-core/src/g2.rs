@@ -11,7 +11,7 @@
 //! selection (least rotation index) picks that same branch, so that the
 //! tuned curve is what `from_poses` returns.
 
-use crate::batch::map_indexed;
+use crate::batch::map_indexed_with;
 use crate::g2_eval::{on_branch, solve_from_zero, Ends, Memo};
 use crate::g2_start::with_start_curvature_in;
 use crate::hermite::Pose;
@@ -227,7 +227,8 @@ fn join_at_waypoint(
 pub const MAX_HEADING_TURN: f64 = std::f64::consts::FRAC_PI_3;
 
 /// [`g2_chain`] for many candidate waypoints `ws` with magnitudes `ks`,
-/// in parallel (each row independent: bitwise the same on any thread count).
+/// in parallel (each row independent: bitwise the same on any thread count;
+/// a chain costs tens of microseconds, so parallel from a few rows on).
 pub fn g2_chains(
     a: &Pose,
     ws: &[Pose],
@@ -235,7 +236,7 @@ pub fn g2_chains(
     ks: &[[f64; 4]],
     start_curvature: Option<f64>,
 ) -> Vec<Option<(f64, [f64; 4])>> {
-    map_indexed(ws.len(), |i| g2_chain(a, &ws[i], b, ks[i], start_curvature))
+    map_indexed_with(ws.len(), 8, 4, |i| g2_chain(a, &ws[i], b, ks[i], start_curvature))
 }
 
 #[cfg(test)]
