@@ -12,7 +12,7 @@
 //! tuned curve is what `from_poses` returns.
 
 use crate::batch::map_indexed_with;
-use crate::g2_eval::{on_branch, solve_from_zero, Ends, Memo};
+use crate::g2_eval::{end_curvature, on_branch, solve_from_zero, Ends, Memo, OneEnd};
 use crate::g2_start::with_start_curvature_in;
 use crate::hermite::Pose;
 use crate::quintic::PlanarPH;
@@ -32,7 +32,7 @@ pub enum End {
 
 /// Signed curvature (1/m) of `curve` at `end`.
 pub fn end_curvature_signed(curve: &PlanarPH, end: End) -> f64 {
-    curve.curvature(if end == End::Start { 0.0 } else { 1.0 })
+    end_curvature(&curve.w, end == End::Start)
 }
 
 /// Tunes the magnitude at `end` of the segment `start -> goal` (magnitudes
@@ -62,7 +62,7 @@ fn match_in(
     target: f64,
 ) -> Option<(f64, f64, PlanarPH)> {
     let (selected, branch) = memo.selected(start, goal, k0, k1)?;
-    let ends = Ends::new(start, goal);
+    let one = OneEnd::new(&Ends::new(start, goal), k0, k1, branch, end == End::Start);
     let chord = (goal.position() - start.position()).norm();
     let base = if end == End::Start { k0 } else { k1 };
     let build = |u: f64| {
@@ -72,7 +72,7 @@ fn match_in(
         }
         let k = base * u.exp();
         let (a, b) = if end == End::Start { (k, k1) } else { (k0, k) };
-        on_branch(&ends, a, b, branch).map(|c| (a, b, c))
+        one.at(k).map(|c| (a, b, c))
     };
     let residual = |u: f64| build(u).map(|(_, _, c)| end_curvature_signed(&c, end) - target);
     let scale = target.abs().max(1.0 / chord);

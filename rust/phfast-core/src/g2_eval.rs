@@ -7,7 +7,7 @@
 
 use crate::complex;
 use crate::hermite::{from_poses_all, select_index, Pose, Select};
-use crate::quintic::PlanarPH;
+use crate::quintic::{curvature_at, pow2_normaliser, PlanarPH};
 use crate::C;
 
 const SLOTS: usize = 8;
@@ -131,4 +131,114 @@ pub(crate) fn solve_from_zero(f: impl Fn(f64) -> Option<f64>, span: f64, tol: f6
         }
     }
     None
+}
+
+/// The signed curvature at `t = 0` (`at_start`) or `t = 1` of the quintic
+/// with generator `w`: bitwise `curvature_at(w, t)`, which at an end needs
+/// one cross of the three (the others are multiplied by 0 there, which adds
+/// a signed zero to a non-zero sum: nothing; an exact zero falls back).
+pub(crate) fn end_curvature(w: &[C; 3], at_start: bool) -> f64 {
+    let t = if at_start { 0.0 } else { 1.0 };
+    if !w.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        return curvature_at(w, t);
+    }
+    let k = pow2_normaliser(w);
+    let (a, b) = if at_start { (w[0] * k, w[1] * k) } else { (w[1] * k, w[2] * k) };
+    let cross = complex::cross_accurate(a, b);
+    if cross == 0.0 {
+        return curvature_at(w, t);
+    }
+    let n = 2.0 * cross;
+    let d = if at_start { a } else { b }.norm_sqr();
+    let dd = d * d;
+    if dd > 0.0 {
+        let kappa = 2.0 * n / dd * (k * k);
+        if kappa.is_finite() {
+            kappa
+        } else {
+            kappa.signum() * f64::INFINITY
+        }
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// [`on_branch`] for the root searches over one magnitude: the other end's
+/// derivative and square root, and the chord term, computed once.
+pub(crate) struct OneEnd {
+    p0: C,
+    chord120: C,
+    u: C,
+    fixed_d: C,
+    fixed_w: C,
+    start_varies: bool,
+    s1: f64,
+    s2: f64,
+}
+
+impl OneEnd {
+    /// `start_varies`: the start magnitude is the unknown (`k1` fixed), or
+    /// else the end one (`k0` fixed).
+    pub(crate) fn new(e: &Ends, k0: f64, k1: f64, branch: usize, start_varies: bool) -> Self {
+        let s2 = if branch < 2 { 1.0 } else { -1.0 };
+        let s1 = if branch % 2 == 0 { 1.0 } else { -1.0 };
+        let (u, fixed_d, fixed_w) = if start_varies {
+            let d1 = e.u1 * k1;
+            (e.u0, d1, complex::sqrt(d1) * s2)
+        } else {
+            let d0 = e.u0 * k0;
+            (e.u1, d0, complex::sqrt(d0))
+        };
+        OneEnd { p0: e.p0, chord120: (e.p5 - e.p0) * 120.0, u, fixed_d, fixed_w, start_varies, s1, s2 }
+    }
+
+    /// `on_branch` with the varying magnitude `k`.
+    #[inline]
+    pub(crate) fn at(&self, k: f64) -> Option<PlanarPH> {
+        let d = self.u * k;
+        let (d0, d1, w0, w2) = if self.start_varies {
+            (d, self.fixed_d, complex::sqrt(d), self.fixed_w)
+        } else {
+            (self.fixed_d, d, self.fixed_w, complex::sqrt(d) * self.s2)
+        };
+        let q = complex::sqrt(self.chord120 - (d0 + d1) * 15.0 + w0 * w2 * 10.0);
+        let w1 = (w0 + w2) * -0.75 + q * (0.25 * self.s1);
+        let c = PlanarPH { p0: self.p0, w: [w0, w1, w2] };
+        c.w.iter().all(|z| z.re.is_finite() && z.im.is_finite()).then_some(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shortcuts_are_bitwise_the_full_evaluations() {
+        let mut x = 0.41f64;
+        let mut next = || {
+            x = (x * 3.9 * (1.0 - x)).clamp(1e-6, 1.0 - 1e-6);
+            x
+        };
+        for i in 0..400 {
+            let s = Pose::new(next() * 20.0 - 10.0, next() * 20.0 - 10.0, next() * 6.3).unwrap();
+            let g = Pose::new(next() * 20.0 + 15.0, next() * 20.0 - 10.0, next() * 6.3).unwrap();
+            let (k0, k1, k) = (next() * 40.0 + 0.5, next() * 40.0 + 0.5, next() * 40.0 + 0.5);
+            let e = Ends::new(&s, &g);
+            for b in 0..4 {
+                assert_eq!(OneEnd::new(&e, 7.0, k1, b, true).at(k), on_branch(&e, k, k1, b));
+                assert_eq!(OneEnd::new(&e, k0, 7.0, b, false).at(k), on_branch(&e, k0, k, b));
+                let c = on_branch(&e, k0, k1, b).unwrap();
+                // Also generators with exactly parallel or zero parts.
+                let mut w = c.w;
+                if i % 4 == 1 {
+                    w[1] = w[0] * 3.0;
+                } else if i % 4 == 2 {
+                    w[1] = C::new(0.0, -0.0);
+                }
+                for (t, start) in [(0.0, true), (1.0, false)] {
+                    assert_eq!(end_curvature(&w, start).to_bits(), curvature_at(&w, t).to_bits(), "{w:?} {t}");
+                }
+            }
+        }
+    }
 }
