@@ -168,7 +168,7 @@ fn hermite_all_named(p0: C, p5: C, d0: C, d1: C, names: &InputNames) -> PhResult
         if c.w.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
             return invalid("Hermite data too large: the interpolant overflows f64");
         }
-        c.check_representable(&format!("{}, {}", names.d0, names.d1))?;
+        c.check_representable(format_args!("{}, {}", names.d0, names.d1))?;
     }
     // The interpolant must end where asked: with end derivatives far larger
     // than the chord, the terms that sum to the chord cancel and rounding

@@ -92,8 +92,9 @@ impl PlanarPH {
     /// `what` (the argument at fault): control points that overflow, a
     /// curve smaller than [`crate::hermite::MIN_CHORD`] (its derivatives
     /// underflow), or one so small against its position (below 2^-40 =
-    /// 9.1e-13 of `|p0|`) that adding it to `p0` loses it.
-    pub fn check_representable(&self, what: &str) -> PhResult<()> {
+    /// 9.1e-13 of `|p0|`) that adding it to `p0` loses it. `what` is
+    /// formatted only for an error.
+    pub fn check_representable(&self, what: impl std::fmt::Display) -> PhResult<()> {
         let [w0, w1, w2] = self.w;
         let rel = [w0 * w0 / 5.0, w0 * w1 / 5.0, (w1 * w1 * 2.0 + w0 * w2) / 15.0, w1 * w2 / 5.0, w2 * w2 / 5.0];
         let mut offset = C::new(0.0, 0.0);
