@@ -168,6 +168,11 @@ class QuinticBatch:
         """(N, M, 2) for t of shape (M,); (N, 2) for a float."""
     def to_list(self) -> list[PHQuintic]: ...
     def take(self, indices: npt.ArrayLike) -> QuinticBatch: ...
+    @staticmethod
+    def _from_generators(generators: npt.ArrayLike) -> QuinticBatch:
+        """The batch of the rows (x0, y0, Re w0, Im w0, Re w1, Im w1, Re w2,
+        Im w2) of an (N, 8) array: how a batch unpickles."""
+        ...
 
 def hermite_batch(
     p0: npt.ArrayLike, p5: npt.ArrayLike, d0: npt.ArrayLike, d1: npt.ArrayLike, select: _Select | None = None

@@ -208,6 +208,40 @@ impl PyBatch {
         self.curves.iter().map(|c| PyQuintic::wrap(*c)).collect()
     }
 
+    /// The batch of the curves whose start points and generators are the
+    /// rows ``(x0, y0, Re w0, Im w0, Re w1, Im w1, Re w2, Im w2)`` of
+    /// ``generators`` (``(N, 8)``, m and sqrt(m)): how a batch unpickles.
+    /// Each row is checked as ``PHQuintic(p0, w)`` checks its arguments.
+    #[staticmethod]
+    fn _from_generators(generators: &Bound<'_, PyAny>) -> PyResult<PyBatch> {
+        let rows = convert::rows::<8>(generators, "generators")?;
+        let mut curves = limits::with_capacity::<PlanarPH>("generators", rows.len())?;
+        for (i, r) in rows.iter().enumerate() {
+            let w = [C::new(r[2], r[3]), C::new(r[4], r[5]), C::new(r[6], r[7])];
+            let c = PlanarPH::new(C::new(r[0], r[1]), w).map_err(|e| {
+                let phfast_core::PhError::InvalidInput(m) = e;
+                invalid_input(format!("generators[{i}]: {m}"))
+            })?;
+            curves.push(c);
+        }
+        Ok(PyBatch::new(curves))
+    }
+
+    /// Pickles as its start points and generators (the metrics are
+    /// recomputed on first access, to the same bits).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyArray2<f64>>,))> {
+        let py = slf.py();
+        let curves = &slf.get().curves;
+        let mut flat = limits::with_capacity::<f64>("batch", 8 * curves.len())?;
+        for c in curves {
+            flat.extend_from_slice(&[
+                c.p0.re, c.p0.im, c.w[0].re, c.w[0].im, c.w[1].re, c.w[1].im, c.w[2].re, c.w[2].im,
+            ]);
+        }
+        let rows = PyArray1::from_vec(py, flat).reshape([curves.len(), 8])?;
+        Ok((slf.get_type().getattr("_from_generators")?, (rows,)))
+    }
+
     fn __repr__(&self) -> String {
         format!("QuinticBatch(n={})", self.curves.len())
     }

@@ -109,6 +109,12 @@ impl PyPath {
         core(|| Path::new(segs)).map(|path| PyPath { path })
     }
 
+    /// Pickles as its segments.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Vec<PyQuintic>,))> {
+        let segs = slf.get().path.segments().iter().map(|c| PyQuintic::wrap(*c)).collect();
+        Ok((slf.get_type().into_any(), (segs,)))
+    }
+
     /// The path through ``poses`` (at least two; ``Pose`` or ``(x, y,
     /// heading)``), one PH quintic between consecutive poses; ``k`` is the
     /// tangent magnitude for all (None: each segment's chord length).
