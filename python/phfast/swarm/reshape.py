@@ -17,7 +17,7 @@ from .._core import PHPath, PHQuintic, Pose
 from ..geometry import Obstacle
 from ..planning import check_path
 from ..planning.chains import join
-from ..planning.continuity import g2_poses
+from ..planning.continuity import chain_of, g2_poses
 from ..planning.verify import CONTINUITIES, check_start_curvature
 
 __all__ = ["LENGTH_TOL", "lengthen_to"]
@@ -81,9 +81,8 @@ class _G2Shape:
     given) re-tuned, or None where they cannot be (the re-tuning may turn a
     waypoint's heading)."""
 
-    def __init__(self, segs: Sequence[_Segment], start_curvature: float | None) -> None:
-        self.poses = [s.start for s in segs] + [segs[-1].end]
-        self.ks = [(s.k0 / s.start.distance_to(s.end), s.k1 / s.start.distance_to(s.end)) for s in segs]
+    def __init__(self, path: PHPath, start_curvature: float | None) -> None:
+        self.poses, self.ks = chain_of(path)
         self.start_curvature = start_curvature
 
     def build(self, f0: float, f1: float) -> PHPath | None:
@@ -129,7 +128,7 @@ def lengthen_to(
     if abs(path.length - target) <= LENGTH_TOL * target and ratio == 1.0:
         return path
     segs = _segments_of(path)
-    g2 = _G2Shape(segs, kappa0) if continuity == "G2" and (len(segs) > 1 or kappa0 is not None) else None
+    g2 = _G2Shape(path, kappa0) if continuity == "G2" and (len(segs) > 1 or kappa0 is not None) else None
 
     def lengths(f0: np.ndarray, f1: np.ndarray) -> np.ndarray:
         return g2.lengths(f0, f1) if g2 is not None else _lengths(segs, f0, f1)

@@ -7,7 +7,7 @@
 
 use crate::complex;
 use crate::hermite::{from_poses_all, select_index, Pose, Select};
-use crate::quintic::{curvature_at, pow2_normaliser, PlanarPH};
+use crate::quintic::{curvature_at, curvature_from, pow2_normaliser, PlanarPH};
 use crate::C;
 
 const SLOTS: usize = 8;
@@ -148,19 +148,7 @@ pub(crate) fn end_curvature(w: &[C; 3], at_start: bool) -> f64 {
     if cross == 0.0 {
         return curvature_at(w, t);
     }
-    let n = 2.0 * cross;
-    let d = if at_start { a } else { b }.norm_sqr();
-    let dd = d * d;
-    if dd > 0.0 {
-        let kappa = 2.0 * n / dd * (k * k);
-        if kappa.is_finite() {
-            kappa
-        } else {
-            kappa.signum() * f64::INFINITY
-        }
-    } else {
-        f64::INFINITY
-    }
+    curvature_from(2.0 * cross, if at_start { a } else { b }.norm_sqr(), k * k)
 }
 
 /// [`on_branch`] for the root searches over one magnitude: the other end's

@@ -480,6 +480,24 @@ impl PlanarPH {
 ///
 /// `w` is first scaled by a power of two near `1 / max |w_k|` (exact, so
 /// results do not change for ordinary sizes) so that `|w|^4` can neither
+/// Signed curvature from the numerator half `n` and the squared speed `d`
+/// of a generator normalised by `k`, `k2 = k^2` (scaling w by k scales the
+/// curve by k^2 and its curvature by 1/k^2); a stationary point (or one
+/// below f64's range) is unbounded.
+pub(crate) fn curvature_from(n: f64, d: f64, k2: f64) -> f64 {
+    let dd = d * d;
+    if dd > 0.0 {
+        let kappa = 2.0 * n / dd * k2;
+        if kappa.is_finite() {
+            kappa
+        } else {
+            kappa.signum() * f64::INFINITY
+        }
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// underflow nor overflow on very small or very large curves.
 #[inline]
 pub fn curvature_at(w: &[C; 3], t: f64) -> f64 {
@@ -507,20 +525,7 @@ impl CurvatureEval {
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
         let n = numerator_at(&self.crosses, t);
-        let d = speed_sq_at(&self.wn, t);
-        let dd = d * d;
-        if dd > 0.0 {
-            // Scaling w by k scales the curve by k^2 and its curvature by 1/k^2.
-            let kappa = 2.0 * n / dd * self.k2;
-            if kappa.is_finite() {
-                kappa
-            } else {
-                kappa.signum() * f64::INFINITY
-            }
-        } else {
-            // A stationary point (or one below f64's range): unbounded.
-            f64::INFINITY
-        }
+        curvature_from(n, speed_sq_at(&self.wn, t), self.k2)
     }
 }
 
