@@ -331,6 +331,11 @@ def _metrics(c):
     # kappa = 2N/D^2 amplifies rounding where the speed is small, so the floor
     # is L / min(speed)^2 (1/m).
     m["kscale"] = m["length"] / float(np.min(c.speed(np.linspace(0, 1, 257)))) ** 2
+    # Rounding of the coordinates themselves grows with the distance from the
+    # origin: a curve of chord L at distance R carries R / L times the noise
+    # (a straight 0.25 m curve 512 m out: kappa 4.8e-12 1/m of pure noise).
+    far = float(np.max(np.abs(c.control_points)))
+    m["kscale"] *= max(1.0, far / max(m["length"], 1e-300))
     return m
 
 
