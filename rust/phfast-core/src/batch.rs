@@ -118,7 +118,7 @@ pub enum Magnitudes<'a> {
 }
 
 impl Magnitudes<'_> {
-    fn get(&self, i: usize) -> Option<f64> {
+    pub(crate) fn get(&self, i: usize) -> Option<f64> {
         match self {
             Magnitudes::Chord => None,
             Magnitudes::All(v) => Some(*v),

@@ -14,7 +14,7 @@
 //! rad/s for small bank angles.
 
 use crate::poly;
-use crate::quintic::{generator_crosses, least_speed_param, pow2_normaliser, Derived, PlanarPH};
+use crate::quintic::{certainly_regular, generator_crosses, least_speed_param, pow2_normaliser, Derived, PlanarPH};
 use crate::C;
 
 /// `dkappa/ds` at many parameters of one curve: the power-of-two
@@ -87,30 +87,6 @@ impl CurvatureRateEval {
             rate.signum() * f64::INFINITY
         }
     }
-}
-
-/// A cheap sufficient condition for [`PlanarPH::is_regular`]: `w(t)` is a
-/// convex combination of the generators (Bernstein weights), so `min |w(t)|`
-/// over [0, 1] is at least the distance from the origin to their triangle.
-/// True when the origin lies outside it (signs of the accurate `crosses`
-/// `[c01, c02, c12]` not all alike) by at least `1e-6 max |w_k|`, far above
-/// [`crate::quintic::SINGULAR_RATIO`] and round-off; otherwise undecided
-/// (false), and the exact test decides.
-fn certainly_regular(w: &[C; 3], crosses: &[f64; 3]) -> bool {
-    let [c01, c02, c12] = *crosses;
-    let c20 = -c02;
-    if (c01 >= 0.0 && c12 >= 0.0 && c20 >= 0.0) || (c01 <= 0.0 && c12 <= 0.0 && c20 <= 0.0) {
-        return false; // the origin may be inside or on the triangle (or the generators are collinear)
-    }
-    let seg_dist2 = |a: C, b: C| {
-        let d = b - a;
-        let dd = d.norm_sqr();
-        let s = if dd > 0.0 { (-(a.conj() * d).re / dd).clamp(0.0, 1.0) } else { 0.0 };
-        (a + d * s).norm_sqr()
-    };
-    let dist2 = seg_dist2(w[0], w[1]).min(seg_dist2(w[1], w[2])).min(seg_dist2(w[2], w[0]));
-    let scale2 = w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
-    dist2 >= 1e-12 * scale2
 }
 
 /// `P = M' sigma - 4 M sigma'` in power form (lowest first) from the power

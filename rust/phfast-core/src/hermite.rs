@@ -4,11 +4,12 @@
 //! `w0 = sqrt(d0)`, `w2 = ±sqrt(d1)`,
 //! `w1 = -3/4 (w0 + w2) ± 1/4 sqrt(120 (p5 - p0) - 15 (d0 + d1) + 10 w0 w2)`:
 //! four interpolants. The "good" one is chosen by a documented, deterministic
-//! order (see [`select_index`]).
+//! order (see [`select_index`], in `select.rs`).
 
 use crate::complex;
 use crate::error::{check_finite, invalid, PhResult};
 use crate::quintic::PlanarPH;
+pub use crate::select::{select, select_index, Selected};
 use crate::C;
 use std::f64::consts::TAU;
 
@@ -126,10 +127,23 @@ pub fn check_magnitude(what: impl FnOnce() -> String, magnitude: f64) -> PhResul
     Ok(())
 }
 
+/// `|chord|`: the square root of the squared norm where that cannot
+/// under- or overflow (bitwise the same value as hypot's there, up to its
+/// last-place rounding), hypot elsewhere (a 1e-300 m chord is not 0).
+#[inline]
+fn chord_norm(chord: C) -> f64 {
+    let n2 = chord.norm_sqr();
+    if n2 > 1e-250 && n2 < 1e250 {
+        n2.sqrt()
+    } else {
+        chord.norm()
+    }
+}
+
 /// Refuses a chord below [`MIN_CHORD`] or too short to tell its ends apart.
 fn check_chord(p0: C, p5: C, names: &InputNames) -> PhResult<()> {
     let chord = p5 - p0;
-    let length = chord.norm(); // hypot: a 1e-300 m chord is not 0
+    let length = chord_norm(chord);
     if length < MIN_CHORD && length > 0.0 {
         return invalid(format!(
             "the chord from {} to {} is {length:e} m, below the supported {MIN_CHORD:e} m",
@@ -164,19 +178,23 @@ fn hermite_all_named(p0: C, p5: C, d0: C, d1: C, names: &InputNames) -> PhResult
             k += 1;
         }
     }
-    for c in &out {
+    // The interpolant must end where asked: with end derivatives far larger
+    // than the chord, the terms that sum to the chord cancel and rounding
+    // moves the end. Refused rather than returned wrong. (Squared norms:
+    // hypot is slow; an end that far off is refused either way.)
+    let scale = chord_norm(chord).max(p0.re.abs()).max(p0.im.abs()).max(p5.re.abs()).max(p5.im.abs());
+    let allowed = END_TOLERANCE * scale;
+    let mut ends = [p5; 4];
+    for (c, end) in out.iter().zip(ends.iter_mut()) {
         if c.w.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
             return invalid("Hermite data too large: the interpolant overflows f64");
         }
-        c.check_representable(format_args!("{}, {}", names.d0, names.d1))?;
+        *end = c.representable_end(format_args!("{}, {}", names.d0, names.d1))?;
     }
-    // The interpolant must end where asked: with end derivatives far larger
-    // than the chord, the terms that sum to the chord cancel and rounding
-    // moves the end. Refused rather than returned wrong.
-    let scale = chord.norm().max(p0.re.abs()).max(p0.im.abs()).max(p5.re.abs()).max(p5.im.abs());
-    for c in &out {
-        let miss = (c.end_point() - p5).norm();
-        if !(miss <= END_TOLERANCE * scale) {
+    for end in ends {
+        let miss2 = (end - p5).norm_sqr();
+        if !(miss2 <= allowed * allowed) {
+            let miss = (end - p5).norm();
             return invalid(format!(
                 "tangent magnitudes too large for the chord ({} = {:e}, {} = {:e}, chord {:e} m): \
                  rounding would move the end by {miss:e} m, more than {END_TOLERANCE:e} x {scale:e} m",
@@ -189,81 +207,6 @@ fn hermite_all_named(p0: C, p5: C, d0: C, d1: C, names: &InputNames) -> PhResult
         }
     }
     Ok(out)
-}
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
-}
-
-/// Per-candidate measures, computed only when the ranking needs them.
-struct Candidate<'a> {
-    curve: &'a PlanarPH,
-    primary: f64,
-    signed_turn: f64,
-    abs_rotation: f64,
-    regular: Option<bool>,
-    secondary: Option<f64>,
-}
-
-impl Candidate<'_> {
-    fn regular(&mut self) -> bool {
-        *self.regular.get_or_insert_with(|| self.curve.is_regular())
-    }
-    fn secondary(&mut self, sel: Select) -> f64 {
-        let (c, rot) = (self.curve, self.abs_rotation);
-        *self.secondary.get_or_insert_with(|| match sel {
-            Select::Rotation | Select::Branch(_) => c.bending_energy(),
-            Select::Energy => rot,
-        })
-    }
-}
-
-/// Index of the good interpolant. The order is:
-/// 1. regular curves (no zero of `w` on [0, 1]) before singular ones;
-/// 2. the criterion (rotation index or energy), smaller first;
-/// 3. on a tie (relative 1e-9), the other measure (energy or rotation index);
-/// 4. on a further tie (mirror images), the one turning more to the left
-///    (larger signed total turning); then the lowest index.
-pub fn select_index(cands: &[PlanarPH; 4], sel: Select) -> usize {
-    if let Select::Branch(b) = sel {
-        return (b as usize).min(3);
-    }
-    let mut cs: [Candidate; 4] = std::array::from_fn(|i| {
-        let (signed_turn, abs_rotation) = cands[i].turning();
-        let primary = match sel {
-            Select::Rotation | Select::Branch(_) => abs_rotation,
-            Select::Energy => cands[i].bending_energy(),
-        };
-        Candidate { curve: &cands[i], primary, signed_turn, abs_rotation, regular: None, secondary: None }
-    });
-    let mut best = 0;
-    for i in 1..4 {
-        if better(&mut cs, sel, i, best) {
-            best = i;
-        }
-    }
-    best
-}
-
-fn better(cs: &mut [Candidate; 4], sel: Select, i: usize, j: usize) -> bool {
-    // Regularity is checked only where it can change the outcome: when the
-    // challenger is not worse on the criterion, or the incumbent is singular.
-    let not_worse = cs[i].primary <= cs[j].primary || close(cs[i].primary, cs[j].primary);
-    if !not_worse {
-        return !cs[j].regular() && cs[i].regular();
-    }
-    let (ri, rj) = (cs[i].regular(), cs[j].regular());
-    if ri != rj {
-        return ri;
-    }
-    if !close(cs[i].primary, cs[j].primary) {
-        return true; // strictly better criterion, same regularity
-    }
-    let (si, sj) = (cs[i].secondary(sel), cs[j].secondary(sel));
-    if !close(si, sj) {
-        return si < sj;
-    }
-    cs[i].signed_turn > cs[j].signed_turn && !close(cs[i].signed_turn, cs[j].signed_turn)
 }
 
 /// The good interpolant of the Hermite data.
@@ -299,7 +242,7 @@ pub fn from_poses_all(start: &Pose, goal: &Pose, k0: Option<f64>, k1: Option<f64
     from_poses_all_named(start, goal, k0, k1, &POSE_NAMES)
 }
 
-fn from_poses_all_named(
+pub(crate) fn from_poses_all_named(
     start: &Pose,
     goal: &Pose,
     k0: Option<f64>,

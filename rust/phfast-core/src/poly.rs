@@ -84,7 +84,8 @@ fn effective_degree(c: &[f64], reach: f64) -> Option<usize> {
         return None; // identically zero
     }
     let mut n = c.len() - 1;
-    let mut r = reach.powi(n as i32);
+    // (reach is 1 for the unit interval, the common case: no powi call.)
+    let mut r = if reach == 1.0 { 1.0 } else { reach.powi(n as i32) };
     while n > 0 && c[n].abs() * r <= 1e-15 * scale {
         n -= 1;
         r /= reach;

@@ -48,6 +48,9 @@ pub struct Derived {
     pub n: [f64; 3],
     /// `|w|^2` (degree 4), lowest first.
     pub d: [f64; 5],
+    /// The generators' accurate crosses `[c01, c02, c12]`
+    /// ([`generator_crosses`]), from which `n` is formed.
+    pub crosses: [f64; 3],
 }
 
 /// The largest curve phfast accepts, as `max |w_k|^2` (m): 100 x
@@ -95,29 +98,41 @@ impl PlanarPH {
     /// 9.1e-13 of `|p0|`) that adding it to `p0` loses it. `what` is
     /// formatted only for an error.
     pub fn check_representable(&self, what: impl std::fmt::Display) -> PhResult<()> {
+        self.representable_end(what).map(|_| ())
+    }
+
+    /// [`check_representable`](Self::check_representable), returning the
+    /// end point `r(1)` (the last control point, bitwise as
+    /// [`end_point`](Self::end_point)) from the same products.
+    pub(crate) fn representable_end(&self, what: impl std::fmt::Display) -> PhResult<C> {
         let [w0, w1, w2] = self.w;
         let rel = [w0 * w0 / 5.0, w0 * w1 / 5.0, (w1 * w1 * 2.0 + w0 * w2) / 15.0, w1 * w2 / 5.0, w2 * w2 / 5.0];
         let mut offset = C::new(0.0, 0.0);
         let mut extent: f64 = 0.0;
+        let mut point = self.p0;
+        let mut finite = true;
         for r in rel {
             offset += r;
             if !(offset.re.is_finite() && offset.im.is_finite()) {
                 return invalid(format!("{what}: the curve's control points overflow float64 (|w| too large)"));
             }
             extent = extent.max(offset.re.abs().max(offset.im.abs()));
+            point += r; // the control points, as `control_points` sums them
+            finite &= point.re.is_finite() && point.im.is_finite();
         }
-        let size = w0.norm().max(w1.norm()).max(w2.norm());
-        if size * size > MAX_CURVE_SIZE {
+        // Squared norms: hypot is slow, and a square that over- or
+        // underflows is refused below exactly as the unsquared size was.
+        let size2 = w0.norm_sqr().max(w1.norm_sqr()).max(w2.norm_sqr());
+        if size2 > MAX_CURVE_SIZE {
             return invalid(format!(
-                "{what}: the curve is larger than the supported {MAX_CURVE_SIZE:e} m (|w|^2 = {:e})",
-                size * size
+                "{what}: the curve is larger than the supported {MAX_CURVE_SIZE:e} m (|w|^2 = {size2:e})"
             ));
         }
-        if !(size * size >= crate::hermite::MIN_CHORD) {
+        if !(size2 >= crate::hermite::MIN_CHORD) {
             return invalid(format!(
                 "{what}: the curve is smaller than the supported {:e} m (|w|^2 = {:e})",
                 crate::hermite::MIN_CHORD,
-                size * size
+                size2
             ));
         }
         let far = self.p0.re.abs().max(self.p0.im.abs());
@@ -127,12 +142,10 @@ impl PlanarPH {
                  below {REPRESENTABLE_RATIO:e} of it, adding it to p0 would lose it"
             ));
         }
-        for z in self.control_points() {
-            if !(z.re.is_finite() && z.im.is_finite()) {
-                return invalid(format!("{what}: the curve's control points overflow float64"));
-            }
+        if !finite {
+            return invalid(format!("{what}: the curve's control points overflow float64"));
         }
-        Ok(())
+        Ok(point)
     }
 
     pub fn derived(&self) -> Derived {
@@ -150,7 +163,7 @@ impl PlanarPH {
             2.0 * re(a[1], a[2]),
             a[2].norm_sqr(),
         ];
-        Derived { a, n, d }
+        Derived { a, n, d, crosses: [c01, c02, c12] }
     }
 
     /// The six Bézier control points (Farouki & Neff).
@@ -324,10 +337,16 @@ impl PlanarPH {
     /// its stationary point: `+inf` (at the parameter of least speed).
     pub fn max_curvature(&self) -> (f64, f64) {
         let der = self.derived();
-        if !self.is_regular() && !self.is_straight() {
-            return (f64::INFINITY, least_speed_param(&der));
+        self.max_curvature_with(&der, self.is_regular_with(&der))
+    }
+
+    /// [`max_curvature`](Self::max_curvature) from this curve's [`Derived`]
+    /// data and its [`is_regular`](Self::is_regular) verdict.
+    pub fn max_curvature_with(&self, der: &Derived, regular: bool) -> (f64, f64) {
+        if !regular && !self.is_straight() {
+            return (f64::INFINITY, least_speed_param(der));
         }
-        max_abs_curvature(&self.w, &der)
+        max_abs_curvature(&self.w, der)
     }
 
     /// `max(|kappa(0)|, |kappa(1)|)` (1/m), the curvature at the two ends in
@@ -363,6 +382,11 @@ impl PlanarPH {
         turning_from(self, &self.derived())
     }
 
+    /// [`turning`](Self::turning) from this curve's [`Derived`] data.
+    pub fn turning_with(&self, der: &Derived) -> (f64, f64) {
+        turning_from(self, der)
+    }
+
     /// Absolute rotation index `(1/2pi) integral |kappa| ds`.
     pub fn rotation_index(&self) -> f64 {
         self.turning().1
@@ -376,7 +400,12 @@ impl PlanarPH {
     /// minimum over the end points and those projections is the minimum up
     /// to a factor close to 1 whenever it is small (and never below it).
     pub fn regularity(&self) -> f64 {
-        let [a0, a1, a2] = self.derived().a;
+        self.regularity_with(&self.derived())
+    }
+
+    /// [`regularity`](Self::regularity) from this curve's [`Derived`] data.
+    pub fn regularity_with(&self, der: &Derived) -> f64 {
+        let [a0, a1, a2] = der.a;
         // Squared norms throughout (hypot is slow and inputs are bounded).
         let scale2 = self.w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
         let mut m2 = self.w[0].norm_sqr().min(self.w[2].norm_sqr());
@@ -401,7 +430,7 @@ impl PlanarPH {
         }
         // Also where the squared speed |w|^2 is stationary: the complex
         // roots above lose precision when w (nearly) vanishes, these do not.
-        let d = self.derived().d;
+        let d = der.d;
         let dd = [d[1], 2.0 * d[2], 3.0 * d[3], 4.0 * d[4]];
         for &t in poly::roots_in(&dd, 0.0, 1.0).as_slice() {
             probe(C::new(t, 0.0));
@@ -411,7 +440,13 @@ impl PlanarPH {
 
     /// True when `w` has no zero on [0, 1] (speed bounded away from 0).
     pub fn is_regular(&self) -> bool {
-        self.regularity() > SINGULAR_RATIO
+        self.is_regular_with(&self.derived())
+    }
+
+    /// [`is_regular`](Self::is_regular) from this curve's [`Derived`] data.
+    pub fn is_regular_with(&self, der: &Derived) -> bool {
+        // The cheap certificate decides most curves; the exact test the rest.
+        certainly_regular(&self.w, &der.crosses) || self.regularity_with(der) > SINGULAR_RATIO
     }
 
     /// Bending energy `integral kappa^2 ds` (1/m) with its error bound.
@@ -529,6 +564,50 @@ impl CurvatureEval {
     }
 }
 
+/// A cheap sufficient condition for [`PlanarPH::is_regular`]: `w(t)` is a
+/// convex combination of the generators (Bernstein weights), so `min |w(t)|`
+/// over [0, 1] is at least the distance from the origin to their triangle.
+/// True when the origin lies outside it (signs of the accurate `crosses`
+/// `[c01, c02, c12]` not all alike) by at least `1e-6 max |w_k|`, far above
+/// [`crate::quintic::SINGULAR_RATIO`] and round-off; otherwise undecided
+/// (false), and the exact test decides.
+pub(crate) fn certainly_regular(w: &[C; 3], crosses: &[f64; 3]) -> bool {
+    let scale2 = w.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
+    if triangle_clear(w, crosses, scale2) {
+        return true;
+    }
+    // A generator that winds around the origin (a loop of the curve) has
+    // the origin inside its triangle but not on its arc: the four quarter
+    // arcs' own control triangles (by blossoming) then certify it. Their
+    // control points carry rounding of about eps max |w_k|, far below the
+    // 1e-6 margin.
+    let blossom =
+        |a: f64, b: f64| w[0] * ((1.0 - a) * (1.0 - b)) + w[1] * ((1.0 - a) * b + a * (1.0 - b)) + w[2] * (a * b);
+    (0..4).all(|k| {
+        let (a, b) = (0.25 * k as f64, 0.25 * (k + 1) as f64);
+        let piece = [blossom(a, a), blossom(a, b), blossom(b, b)];
+        triangle_clear(&piece, &generator_crosses(&piece), scale2)
+    })
+}
+
+/// The triangle of `w` keeps the origin at least `1e-6 sqrt(scale2)` away
+/// (outside it): `crosses` are `w`'s [`generator_crosses`].
+fn triangle_clear(w: &[C; 3], crosses: &[f64; 3], scale2: f64) -> bool {
+    let [c01, c02, c12] = *crosses;
+    let c20 = -c02;
+    if (c01 >= 0.0 && c12 >= 0.0 && c20 >= 0.0) || (c01 <= 0.0 && c12 <= 0.0 && c20 <= 0.0) {
+        return false; // the origin may be inside or on the triangle (or the generators are collinear)
+    }
+    let seg_dist2 = |a: C, b: C| {
+        let d = b - a;
+        let dd = d.norm_sqr();
+        let s = if dd > 0.0 { (-(a.conj() * d).re / dd).clamp(0.0, 1.0) } else { 0.0 };
+        (a + d * s).norm_sqr()
+    };
+    let dist2 = seg_dist2(w[0], w[1]).min(seg_dist2(w[1], w[2])).min(seg_dist2(w[2], w[0]));
+    dist2 >= 1e-12 * scale2
+}
+
 /// A power of two close to `1 / max |w_k|` (1 for a zero generator).
 #[inline]
 pub(crate) fn pow2_normaliser(w: &[C; 3]) -> f64 {
@@ -644,13 +723,16 @@ fn max_abs_curvature(w: &[C; 3], der: &Derived) -> (f64, f64) {
             m[i + j] -= 2.0 * a * b;
         }
     }
-    let (k0, k1) = end_abs_curvatures(w);
+    // One evaluator for the ends and every critical point: bitwise
+    // `curvature_at` at each, its set-up done once.
+    let eval = CurvatureEval::new(w);
+    let (k0, k1) = (eval.at(0.0).abs(), eval.at(1.0).abs());
     let mut best = (k0, 0.0);
     if k1 > best.0 {
         best = (k1, 1.0);
     }
     for &t in poly::roots_in(&m, 0.0, 1.0).as_slice() {
-        let k = curvature_at(w, t).abs();
+        let k = eval.at(t).abs();
         if k > best.0 {
             best = (k, t);
         }
@@ -674,12 +756,13 @@ fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
     nb += 1;
     let mut signed = 0.0;
     let mut absolute = 0.0;
+    let mut wa = c.w_at(breaks[0]); // each piece starts where the last ended
     for k in 0..nb - 1 {
         let (a, b) = (breaks[k], breaks[k + 1]);
         let sign = poly::eval(&der.n, 0.5 * (a + b));
-        let wa = c.w_at(a);
         let wb = c.w_at(b);
         let z = wb * wa.conj();
+        wa = wb;
         let mut delta = z.im.atan2(z.re); // increment of arg w, mod 2pi
                                           // arg w is monotone on the piece with the sign of N, and a parabolic
                                           // arc subtends less than 2pi, so the true increment is fixed by sign.

@@ -7,6 +7,7 @@ use crate::limits;
 use crate::quintic::PyQuintic;
 use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use phfast_core::batch::{self, Magnitudes};
+use phfast_core::kernel::{self, MetricsOut};
 use phfast_core::{PlanarPH, Pose, C};
 use pyo3::prelude::*;
 use std::sync::OnceLock;
@@ -39,6 +40,15 @@ impl PyBatch {
             kappa_rates: OnceLock::new(),
             rotations: OnceLock::new(),
         }
+    }
+
+    /// A batch whose lengths and max curvatures are already known (the
+    /// fused kernel's output), so that their getters compute nothing.
+    fn with_metrics(curves: Vec<PlanarPH>, lengths: Vec<f64>, kappas: Vec<(f64, f64)>) -> Self {
+        let b = PyBatch::new(curves);
+        let _ = b.lengths.set(lengths);
+        let _ = b.kappas.set(kappas);
+        b
     }
 
     fn cached<'a, T: Send + Sync>(
@@ -309,9 +319,13 @@ fn as_mag(m: &Option<Result<f64, Vec<f64>>>) -> Magnitudes<'_> {
 
 /// Joins N pose pairs: ``starts`` and ``goals`` are ``(N, 3)`` arrays of
 /// ``x, y, heading`` (m, m, radians). ``k0``/``k1``: None (chord length), a
-/// float, or an ``(N,)`` array of tangent magnitudes.
+/// float, or an ``(N,)`` array of tangent magnitudes. ``metrics=True``
+/// also computes the exact lengths and max curvatures in the same pass
+/// (the fused kernel: bitwise the values the getters would compute later,
+/// in less time than asking for them afterwards).
 #[pyfunction]
-#[pyo3(signature = (starts, goals, k0 = None, k1 = None, select = None))]
+#[pyo3(signature = (starts, goals, k0 = None, k1 = None, select = None, metrics = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn poses_batch(
     py: Python<'_>,
     starts: &Bound<'_, PyAny>,
@@ -319,8 +333,13 @@ pub fn poses_batch(
     k0: Option<&Bound<'_, PyAny>>,
     k1: Option<&Bound<'_, PyAny>>,
     select: Option<&Bound<'_, PyAny>>,
+    metrics: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyBatch> {
     let sel = convert::select_opt(select)?;
+    let metrics = match metrics {
+        Some(m) => convert::flag(m, "metrics")?,
+        None => false,
+    };
     let to_poses = |rows: Vec<[f64; 3]>, name: &str| -> PyResult<Vec<Pose>> {
         rows.into_iter()
             .enumerate()
@@ -338,8 +357,47 @@ pub fn poses_batch(
     let (k0, k1) = (as_mag(&m0), as_mag(&m1));
     k0.check_len("k0", n).map_err(from_core)?;
     k1.check_len("k1", n).map_err(from_core)?;
+    if metrics {
+        return fused_batch(py, &s, &g, k0, k1, sel);
+    }
     let curves = limits::interruptible(py, "starts", n, limits::CHUNK_ITEMS, |r| {
         batch::poses_batch_rows(&s, &g, k0, k1, sel, r)
     })?;
     Ok(PyBatch::new(curves))
+}
+
+/// `poses_batch(.., metrics=True)`: the fused kernel writes curves, lengths
+/// and max curvatures straight into their buffers, chunk by chunk without
+/// the GIL (Ctrl-C checked between chunks).
+fn fused_batch(
+    py: Python<'_>,
+    starts: &[Pose],
+    goals: &[Pose],
+    k0: Magnitudes,
+    k1: Magnitudes,
+    sel: phfast_core::Select,
+) -> PyResult<PyBatch> {
+    let n = starts.len();
+    let zero = PlanarPH { p0: C::new(0.0, 0.0), w: [C::new(1.0, 0.0); 3] };
+    let mut curves = limits::with_capacity::<PlanarPH>("starts", n)?;
+    curves.resize(n, zero);
+    let mut lengths = limits::zeros("starts", &[n])?;
+    let mut kmax = limits::zeros("starts", &[n])?;
+    let mut kpar = limits::zeros("starts", &[n])?;
+    let chunk = limits::CHUNK_ITEMS;
+    let mut lo = 0;
+    while lo < n {
+        let hi = n.min(lo + chunk);
+        let out = MetricsOut {
+            curves: &mut curves[lo..hi],
+            lengths: &mut lengths[lo..hi],
+            max_curvatures: &mut kmax[lo..hi],
+            max_curvature_params: &mut kpar[lo..hi],
+        };
+        py.detach(|| crate::errors::core(|| kernel::poses_metrics_rows(starts, goals, k0, k1, sel, lo..hi, out)))?;
+        py.check_signals()?;
+        lo = hi;
+    }
+    let kappas = kmax.into_iter().zip(kpar).collect();
+    Ok(PyBatch::with_metrics(curves, lengths, kappas))
 }

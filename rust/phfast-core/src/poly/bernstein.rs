@@ -6,23 +6,24 @@ use super::{eval, Roots, MAX_DEGREE, PASCAL};
 
 pub(super) fn bernstein_roots(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
     // Monomorphised per degree so the small loops unroll and the arrays
-    // copied at each subdivision are exactly as long as needed.
+    // copied at each subdivision (and the `L = 2 K` slots for the isolated
+    // roots, set up at each call) are exactly as long as needed.
     match p.len() {
-        4 => bernstein_roots_n::<4>(p, lo, hi, out),
-        5 => bernstein_roots_n::<5>(p, lo, hi, out),
-        6 => bernstein_roots_n::<6>(p, lo, hi, out),
-        7 => bernstein_roots_n::<7>(p, lo, hi, out),
-        8 => bernstein_roots_n::<8>(p, lo, hi, out),
-        9 => bernstein_roots_n::<9>(p, lo, hi, out),
-        10 => bernstein_roots_n::<10>(p, lo, hi, out),
-        11 => bernstein_roots_n::<11>(p, lo, hi, out),
-        12 => bernstein_roots_n::<12>(p, lo, hi, out),
-        _ => bernstein_roots_n::<{ MAX_DEGREE + 1 }>(p, lo, hi, out),
+        4 => bernstein_roots_n::<4, 8>(p, lo, hi, out),
+        5 => bernstein_roots_n::<5, 10>(p, lo, hi, out),
+        6 => bernstein_roots_n::<6, 12>(p, lo, hi, out),
+        7 => bernstein_roots_n::<7, 14>(p, lo, hi, out),
+        8 => bernstein_roots_n::<8, 16>(p, lo, hi, out),
+        9 => bernstein_roots_n::<9, 18>(p, lo, hi, out),
+        10 => bernstein_roots_n::<10, 20>(p, lo, hi, out),
+        11 => bernstein_roots_n::<11, 22>(p, lo, hi, out),
+        12 => bernstein_roots_n::<12, 24>(p, lo, hi, out),
+        _ => bernstein_roots_n::<{ MAX_DEGREE + 1 }, { 2 * MAX_DEGREE + 2 }>(p, lo, hi, out),
     }
 }
 
-/// `K` = degree + 1 coefficients.
-fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
+/// `K` = degree + 1 coefficients, `L` = 2 K item slots.
+fn bernstein_roots_n<const K: usize, const L: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Roots) {
     let n = K - 1;
     let h = hi - lo;
     // Taylor shift and scale to u in [0, 1]: q(u) = p(lo + h u).
@@ -56,7 +57,7 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
         b[k] = acc;
     }
     let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let mut pending = Pending::new();
+    let mut pending = Pending::<L>::new();
     if b[0] == 0.0 {
         pending.push(Item::At(0.0));
     }
@@ -65,7 +66,7 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
         pending.push(Item::At(1.0));
     }
     let mut found = Roots::new();
-    for x in refine_all(&q, &pending) {
+    for x in refine_all::<K, L>(&q, &pending) {
         found.push(x);
     }
     found.vals[..found.len].sort_by(|x, y| x.total_cmp(y));
@@ -77,14 +78,14 @@ fn bernstein_roots_n<const K: usize>(p: &[f64], lo: f64, hi: f64, out: &mut Root
 /// Recursive Descartes isolation of the roots of the Bernstein polynomial
 /// `bb` on `[u0, u1]`; `qs` is the same polynomial in power form on [0, 1],
 /// used to refine.
-fn isolate<const K: usize>(
+fn isolate<const K: usize, const L: usize>(
     qs: &[f64; K],
     bb: &[f64; K],
     u0: f64,
     u1: f64,
     scale: f64,
     depth: u32,
-    found: &mut Pending,
+    found: &mut Pending<L>,
 ) {
     let n = K - 1;
     let var = variations(bb);
@@ -140,15 +141,16 @@ enum Item {
 
 /// Items in the order isolation finds them. Disjoint open brackets and
 /// exact points each hold a distinct root and clusters at least two, so
-/// there are at most `1.5 MAX_DEGREE` (+2 end points) of them.
-struct Pending {
-    items: [Item; 2 * MAX_DEGREE],
+/// there are at most `1.5 n` (+2 end points) of them for degree `n`: `L =
+/// 2 (n + 1)` slots hold them all.
+struct Pending<const L: usize> {
+    items: [Item; L],
     len: usize,
 }
 
-impl Pending {
+impl<const L: usize> Pending<L> {
     fn new() -> Self {
-        Pending { items: [Item::At(0.0); 2 * MAX_DEGREE], len: 0 }
+        Pending { items: [Item::At(0.0); L], len: 0 }
     }
     fn push(&mut self, item: Item) {
         if self.len < self.items.len() {
@@ -171,13 +173,15 @@ struct Lane {
 /// The roots of `pending` in order: exact points as they are, each bracket
 /// refined to the unique root of `p` in (a, b), where `p` rises through it
 /// (`rising`) or falls. Newton steps from the secant point, kept inside a
-/// shrinking bracket (bisection whenever Newton would leave it); all
+/// shrinking bracket (bisection whenever Newton would leave it), until a
+/// step no longer moves `x` or `|p(x)|` is at Horner's rounding-noise level
+/// (then no f64 evaluation can place the root better); all
 /// brackets advance in lockstep, so that their independent evaluations
 /// overlap (each bracket takes exactly the steps it would alone).
-fn refine_all<const K: usize>(p: &[f64; K], pending: &Pending) -> impl Iterator<Item = f64> {
+fn refine_all<const K: usize, const L: usize>(p: &[f64; K], pending: &Pending<L>) -> impl Iterator<Item = f64> {
     let items = &pending.items[..pending.len];
-    let mut lanes = [Lane { a: 0.0, b: 0.0, x: 0.0, rising: false, done: true }; 2 * MAX_DEGREE];
-    let mut out = [0.0f64; 2 * MAX_DEGREE];
+    let mut lanes = [Lane { a: 0.0, b: 0.0, x: 0.0, rising: false, done: true }; L];
+    let mut out = [0.0f64; L];
     let mut active = 0;
     for (i, item) in items.iter().enumerate() {
         match *item {
@@ -198,7 +202,10 @@ fn refine_all<const K: usize>(p: &[f64; K], pending: &Pending) -> impl Iterator<
         }
     }
     let lanes = &mut lanes[..items.len()];
-    let mut vals = [(0.0f64, 0.0f64); 2 * MAX_DEGREE];
+    // Horner's rounding bound: |computed - exact| <= 2 n eps sum |c_i| |x|^i.
+    let abs = p.map(f64::abs);
+    let noise = 2.0 * (K - 1) as f64 * f64::EPSILON;
+    let mut vals = [(0.0f64, 0.0f64); L];
     for _ in 0..100 {
         if active == 0 {
             break;
@@ -214,7 +221,10 @@ fn refine_all<const K: usize>(p: &[f64; K], pending: &Pending) -> impl Iterator<
             }
             let (f, df) = vals[i];
             let x = l.x;
-            if f == 0.0 {
+            // At the rounding-noise level of p at x the sign of f says
+            // nothing more: x is a root to within what f64 can tell, and
+            // further steps would only wander inside the noise band.
+            if f.abs() <= noise * horner(&abs, x.abs()) {
                 (out[i], l.done, active) = (x, true, active - 1);
                 continue;
             }
