@@ -183,7 +183,11 @@ def poses_batch(
     k0: float | npt.ArrayLike | None = None,
     k1: float | npt.ArrayLike | None = None,
     select: _Select | None = None,
-) -> QuinticBatch: ...
+    metrics: bool | None = None,
+) -> QuinticBatch:
+    """The good PH quintic of every pose pair (rows ``x, y, heading``: m, m,
+    radians). ``metrics=True`` also computes the exact lengths (m) and max
+    curvatures (1/m) in the same pass (bitwise what the getters give)."""
 def g2_chains(
     start: Pose | Sequence[float],
     goal: Pose | Sequence[float],

@@ -13,6 +13,7 @@ pub mod clearance;
 pub mod complex;
 pub mod curvature_rate;
 pub mod error;
+pub mod fast_arg;
 pub mod g2;
 mod g2_eval;
 pub mod g2_start;

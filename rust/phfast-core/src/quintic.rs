@@ -102,11 +102,16 @@ impl PlanarPH {
     }
 
     /// [`check_representable`](Self::check_representable), returning the
-    /// end point `r(1)` (the last control point, bitwise as
-    /// [`end_point`](Self::end_point)) from the same products.
+    /// end point `r(1)` from the same products (to within rounding of
+    /// [`end_point`](Self::end_point): multiplied by 1/5 and 1/15 where
+    /// `control_points` divides, as the checks only compare with tolerances
+    /// and ten divisions per curve are a tenth of a Hermite solve).
     pub(crate) fn representable_end(&self, what: impl std::fmt::Display) -> PhResult<C> {
         let [w0, w1, w2] = self.w;
-        let rel = [w0 * w0 / 5.0, w0 * w1 / 5.0, (w1 * w1 * 2.0 + w0 * w2) / 15.0, w1 * w2 / 5.0, w2 * w2 / 5.0];
+        const FIFTH: f64 = 0.2;
+        const FIFTEENTH: f64 = 1.0 / 15.0;
+        let rel =
+            [w0 * w0 * FIFTH, w0 * w1 * FIFTH, (w1 * w1 * 2.0 + w0 * w2) * FIFTEENTH, w1 * w2 * FIFTH, w2 * w2 * FIFTH];
         let mut offset = C::new(0.0, 0.0);
         let mut extent: f64 = 0.0;
         let mut point = self.p0;
@@ -741,6 +746,29 @@ fn max_abs_curvature(w: &[C; 3], der: &Derived) -> (f64, f64) {
 }
 
 fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
+    let (signed, abs, _) = turning_by(c, der, |z| z.im.atan2(z.re), 0.0);
+    (signed, abs)
+}
+
+/// Bound on how far [`turning_fast`]'s two values may lie from
+/// [`PlanarPH::turning_with`]'s: each of at most three pieces' angles
+/// within [`crate::fast_arg::ARG_ERROR`], doubled, plus the sums' rounding.
+pub(crate) const TURNING_FAST_ERROR: f64 = 6.0 * crate::fast_arg::ARG_ERROR + 1e-13;
+
+/// [`PlanarPH::turning_with`] with the fast argument: within
+/// [`TURNING_FAST_ERROR`] of it, or `None` where a piece's angle is so
+/// close to the branch tolerance that the fast one might resolve it
+/// differently.
+pub(crate) fn turning_fast(c: &PlanarPH, der: &Derived) -> Option<(f64, f64)> {
+    let (signed, abs, ambiguous) = turning_by(c, der, crate::fast_arg::arg, crate::fast_arg::ARG_ERROR);
+    (!ambiguous).then_some((signed, abs))
+}
+
+/// The turning with the argument function `arg` (within `arg_error` of
+/// atan2); the flag tells whether some branch decision was within
+/// `arg_error` of its threshold (never, for `arg_error = 0`).
+#[inline(always)]
+fn turning_by(c: &PlanarPH, der: &Derived, arg: impl Fn(C) -> f64, arg_error: f64) -> (f64, f64, bool) {
     // Breakpoints: interior roots of N, where kappa changes sign.
     let mut breaks = [0.0f64; 4];
     let mut nb = 0;
@@ -756,6 +784,7 @@ fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
     nb += 1;
     let mut signed = 0.0;
     let mut absolute = 0.0;
+    let mut ambiguous = false;
     let mut wa = c.w_at(breaks[0]); // each piece starts where the last ended
     for k in 0..nb - 1 {
         let (a, b) = (breaks[k], breaks[k + 1]);
@@ -763,10 +792,11 @@ fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
         let wb = c.w_at(b);
         let z = wb * wa.conj();
         wa = wb;
-        let mut delta = z.im.atan2(z.re); // increment of arg w, mod 2pi
-                                          // arg w is monotone on the piece with the sign of N, and a parabolic
-                                          // arc subtends less than 2pi, so the true increment is fixed by sign.
+        let mut delta = arg(z); // increment of arg w, mod 2pi
+                                // arg w is monotone on the piece with the sign of N, and a parabolic
+                                // arc subtends less than 2pi, so the true increment is fixed by sign.
         let tol = 1e-12;
+        ambiguous |= arg_error > 0.0 && (delta.abs() - tol).abs() <= arg_error;
         if sign > 0.0 && delta < -tol {
             delta += 2.0 * PI;
         } else if sign < 0.0 && delta > tol {
@@ -775,7 +805,7 @@ fn turning_from(c: &PlanarPH, der: &Derived) -> (f64, f64) {
         signed += 2.0 * delta;
         absolute += 2.0 * delta.abs();
     }
-    (signed, absolute / (2.0 * PI))
+    (signed, absolute / (2.0 * PI), ambiguous)
 }
 
 #[cfg(test)]

@@ -6,13 +6,65 @@
 //! moved around) and computed only where the ranking needs them.
 
 use crate::hermite::Select;
-use crate::quintic::{Derived, PlanarPH};
+use crate::quintic::{turning_fast, Derived, PlanarPH, TURNING_FAST_ERROR};
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
 }
 
-/// The candidates' measures, the costly ones computed on first need.
+// Comparisons of values known to within `e` each: `Some(verdict)` when
+// every pair of values within `e` of `a` and `b` gives the same verdict,
+// `None` when it may depend on where they lie. With `e = 0` they are the
+// plain comparisons.
+
+fn le_within(a: f64, b: f64, e: f64) -> Option<bool> {
+    if e == 0.0 {
+        return Some(a <= b);
+    }
+    if a + e <= b - e {
+        Some(true)
+    } else if a - e > b + e {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+fn close_within(a: f64, b: f64, e: f64) -> Option<bool> {
+    if e == 0.0 {
+        return Some(close(a, b));
+    }
+    let (d, m) = ((a - b).abs(), a.abs().max(b.abs()));
+    if d + 2.0 * e <= 1e-9 * (m - e) + 1e-12 {
+        Some(true)
+    } else if d - 2.0 * e > 1e-9 * (m + e) + 1e-12 {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// `a || b` of three-valued verdicts.
+fn or3(a: Option<bool>, b: Option<bool>) -> Option<bool> {
+    match (a, b) {
+        (Some(true), _) | (_, Some(true)) => Some(true),
+        (Some(false), Some(false)) => Some(false),
+        _ => None,
+    }
+}
+
+/// `a && b` of three-valued verdicts.
+fn and3(a: Option<bool>, b: Option<bool>) -> Option<bool> {
+    match (a, b) {
+        (Some(false), _) | (_, Some(false)) => Some(false),
+        (Some(true), Some(true)) => Some(true),
+        _ => None,
+    }
+}
+
+/// The candidates' measures, the costly ones computed on first need. The
+/// turning measures may be approximate, within `turn_error` each (0 when
+/// exact).
 struct Ranking<'a> {
     cands: &'a [PlanarPH; 4],
     ders: &'a [Derived; 4],
@@ -20,6 +72,7 @@ struct Ranking<'a> {
     primary: [f64; 4],
     signed_turn: [f64; 4],
     abs_rotation: [f64; 4],
+    turn_error: f64,
     regular: [Option<bool>; 4],
     secondary: [Option<f64>; 4],
 }
@@ -38,31 +91,56 @@ impl Ranking<'_> {
         })
     }
 
-    /// Whether candidate `i` beats the incumbent `j`.
-    fn better(&mut self, i: usize, j: usize) -> bool {
+    /// Sets the turning measures (and the criterion, for `Rotation`).
+    fn set_turning(&mut self, i: usize, (signed, abs): (f64, f64)) {
+        self.signed_turn[i] = signed;
+        self.abs_rotation[i] = abs;
+        if !matches!(self.sel, Select::Energy) {
+            self.primary[i] = abs;
+        }
+    }
+
+    /// Whether candidate `i` beats the incumbent `j`; `None` when approximate
+    /// measures cannot tell.
+    fn better(&mut self, i: usize, j: usize) -> Option<bool> {
+        // The criterion's error: the turning's for Rotation, none for Energy.
+        let e = if matches!(self.sel, Select::Energy) { 0.0 } else { self.turn_error };
+        let (pi, pj) = (self.primary[i], self.primary[j]);
+        let not_worse = or3(le_within(pi, pj, e), close_within(pi, pj, e))?;
         // Regularity is checked only where it can change the outcome: when the
         // challenger is not worse on the criterion, or the incumbent is singular.
-        let (pi, pj) = (self.primary[i], self.primary[j]);
-        let not_worse = pi <= pj || close(pi, pj);
         if !not_worse {
-            return !self.regular(j) && self.regular(i);
+            return Some(!self.regular(j) && self.regular(i));
         }
-        if !close(pi, pj) {
+        if !close_within(pi, pj, e)? {
             // Strictly better: it wins unless it is singular and the
             // incumbent regular (so a regular challenger needs no test of
             // the incumbent).
-            return self.regular(i) || !self.regular(j);
+            return Some(self.regular(i) || !self.regular(j));
         }
         let (ri, rj) = (self.regular(i), self.regular(j));
         if ri != rj {
-            return ri;
+            return Some(ri);
         }
+        // The secondary measure: the exact energy for Rotation; for Energy
+        // the rotation index, exact there (e = 0 is asked of the caller).
         let (si, sj) = (self.secondary(i), self.secondary(j));
         if !close(si, sj) {
-            return si < sj;
+            return Some(si < sj);
         }
-        let (ti, tj) = (self.signed_turn[i], self.signed_turn[j]);
-        ti > tj && !close(ti, tj)
+        let (ti, tj, et) = (self.signed_turn[i], self.signed_turn[j], self.turn_error);
+        and3(le_within(ti, tj, et).map(|le| !le), close_within(ti, tj, et).map(|c| !c))
+    }
+
+    /// The tournament's winner, or `None` if some comparison was undecided.
+    fn winner(&mut self) -> Option<usize> {
+        let mut best = 0;
+        for i in 1..4 {
+            if self.better(i, best)? {
+                best = i;
+            }
+        }
+        Some(best)
     }
 }
 
@@ -103,24 +181,34 @@ pub fn select(cands: &[PlanarPH; 4], sel: Select) -> Selected {
         primary: [0.0; 4],
         signed_turn: [0.0; 4],
         abs_rotation: [0.0; 4],
+        turn_error: 0.0,
         regular: [None; 4],
         secondary: [None; 4],
     };
-    for i in 0..4 {
-        let (signed, abs) = cands[i].turning_with(&ders[i]);
-        r.signed_turn[i] = signed;
-        r.abs_rotation[i] = abs;
-        r.primary[i] = match sel {
-            Select::Rotation | Select::Branch(_) => abs,
-            Select::Energy => cands[i].bending_energy(),
-        };
-    }
-    let mut best = 0;
-    for i in 1..4 {
-        if r.better(i, best) {
-            best = i;
+    // By rotation index, first with the fast argument: certified decisions
+    // give exactly the exact ranking's winner; an undecided one (a near tie
+    // at a threshold, rare) is ranked again with the exact turning.
+    if matches!(sel, Select::Rotation) {
+        let fast: [Option<(f64, f64)>; 4] = std::array::from_fn(|i| turning_fast(&cands[i], &ders[i]));
+        if fast.iter().all(Option::is_some) {
+            r.turn_error = TURNING_FAST_ERROR;
+            for (i, t) in fast.into_iter().enumerate() {
+                r.set_turning(i, t.unwrap_or_default());
+            }
+            if let Some(best) = r.winner() {
+                let regular = r.regular(best);
+                return Selected { index: best, der: ders[best], regular };
+            }
         }
     }
+    r.turn_error = 0.0;
+    for i in 0..4 {
+        if matches!(sel, Select::Energy) {
+            r.primary[i] = cands[i].bending_energy();
+        }
+        r.set_turning(i, cands[i].turning_with(&ders[i]));
+    }
+    let best = r.winner().unwrap_or(0); // exact comparisons always decide
     let regular = r.regular(best);
     Selected { index: best, der: ders[best], regular }
 }

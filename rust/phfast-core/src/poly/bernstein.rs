@@ -101,7 +101,7 @@ fn isolate<const K: usize, const L: usize>(
         // Exactly one root in the open interval; the sign just inside the
         // left end is that of the first non-zero coefficient.
         let first = bb.iter().copied().find(|x| *x != 0.0).unwrap_or(0.0);
-        found.push(Item::Bracket { a: u0, b: u1, rising: first < 0.0 });
+        found.push(Item::Bracket { a: u0, b: u1, rising: first < 0.0, guess: polygon_crossing(bb, u0, u1) });
         return;
     }
     if !splittable {
@@ -136,7 +136,23 @@ fn isolate<const K: usize, const L: usize>(
 #[derive(Debug, Clone, Copy)]
 enum Item {
     At(f64),
-    Bracket { a: f64, b: f64, rising: bool },
+    Bracket { a: f64, b: f64, rising: bool, guess: f64 },
+}
+
+/// Where the control polygon of `bb` on `[u0, u1]` first crosses zero: a
+/// start for Newton far closer to the root than the ends' secant (the
+/// polygon converges to the polynomial quadratically under subdivision).
+/// NaN when it does not cross.
+fn polygon_crossing<const K: usize>(bb: &[f64; K], u0: f64, u1: f64) -> f64 {
+    let n = (K - 1) as f64;
+    for k in 0..K - 1 {
+        let (p, q) = (bb[k], bb[k + 1]);
+        if (p < 0.0) != (q < 0.0) && p != q {
+            let s = (k as f64 + p / (p - q)) / n;
+            return u0 + (u1 - u0) * s;
+        }
+    }
+    f64::NAN
 }
 
 /// Items in the order isolation finds them. Disjoint open brackets and
@@ -186,14 +202,18 @@ fn refine_all<const K: usize, const L: usize>(p: &[f64; K], pending: &Pending<L>
     for (i, item) in items.iter().enumerate() {
         match *item {
             Item::At(x) => out[i] = x,
-            Item::Bracket { a, b, rising } => {
-                let (fa, fb) = (horner(p, a), horner(p, b));
-                let mut x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
-                // A secant point hugging an end (one end value near zero)
-                // would let round-off steer Newton onto that end: start
-                // from the middle instead.
+            Item::Bracket { a, b, rising, guess } => {
+                // A start hugging an end (one end value near zero) would
+                // let round-off steer Newton onto that end: the control
+                // polygon's crossing, else the secant, else the middle.
                 let margin = 1e-3 * (b - a);
-                if !(x > a + margin && x < b - margin) {
+                let inside = |x: f64| x > a + margin && x < b - margin;
+                let mut x = guess;
+                if !inside(x) {
+                    let (fa, fb) = (horner(p, a), horner(p, b));
+                    x = if fb != fa { a - fa * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+                }
+                if !inside(x) {
                     x = 0.5 * (a + b);
                 }
                 lanes[i] = Lane { a, b, x, rising, done: false };
