@@ -184,12 +184,16 @@ fn hermite_all_named(p0: C, p5: C, d0: C, d1: C, names: &InputNames) -> PhResult
     // hypot is slow; an end that far off is refused either way.)
     let scale = chord_norm(chord).max(p0.re.abs()).max(p0.im.abs()).max(p5.re.abs()).max(p5.im.abs());
     let allowed = END_TOLERANCE * scale;
+    // Products the candidates share: w2 = ±r1 flips w0 w2's sign exactly
+    // and leaves w2 w2 as it is.
+    let (w00, w0r1, r1r1) = (w0 * w0, w0 * r1, r1 * r1);
     let mut ends = [p5; 4];
-    for (c, end) in out.iter().zip(ends.iter_mut()) {
+    for (k, (c, end)) in out.iter().zip(ends.iter_mut()).enumerate() {
         if c.w.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
             return invalid("Hermite data too large: the interpolant overflows f64");
         }
-        *end = c.representable_end(format_args!("{}, {}", names.d0, names.d1))?;
+        let w02 = if k < 2 { w0r1 } else { -w0r1 };
+        *end = c.representable_end_with([w00, w02, r1r1], format_args!("{}, {}", names.d0, names.d1))?;
     }
     for end in ends {
         let miss2 = (end - p5).norm_sqr();

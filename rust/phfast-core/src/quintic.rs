@@ -107,11 +107,19 @@ impl PlanarPH {
     /// `control_points` divides, as the checks only compare with tolerances
     /// and ten divisions per curve are a tenth of a Hermite solve).
     pub(crate) fn representable_end(&self, what: impl std::fmt::Display) -> PhResult<C> {
+        let [w0, _, w2] = self.w;
+        self.representable_end_with([w0 * w0, w0 * w2, w2 * w2], what)
+    }
+
+    /// [`representable_end`](Self::representable_end) given the products
+    /// `[w0 w0, w0 w2, w2 w2]`, which the four Hermite candidates share
+    /// (up to an exact sign).
+    #[inline]
+    pub(crate) fn representable_end_with(&self, [w00, w02, w22]: [C; 3], what: impl std::fmt::Display) -> PhResult<C> {
         let [w0, w1, w2] = self.w;
         const FIFTH: f64 = 0.2;
         const FIFTEENTH: f64 = 1.0 / 15.0;
-        let rel =
-            [w0 * w0 * FIFTH, w0 * w1 * FIFTH, (w1 * w1 * 2.0 + w0 * w2) * FIFTEENTH, w1 * w2 * FIFTH, w2 * w2 * FIFTH];
+        let rel = [w00 * FIFTH, w0 * w1 * FIFTH, (w1 * w1 * 2.0 + w02) * FIFTEENTH, w1 * w2 * FIFTH, w22 * FIFTH];
         let mut offset = C::new(0.0, 0.0);
         let mut extent: f64 = 0.0;
         let mut point = self.p0;
