@@ -37,7 +37,15 @@ pub struct Pose {
 /// Normalises an angle to [0, 2pi). `-pi` and `pi` both map to `pi`, so the
 /// two spellings of a U-turn give the same curve.
 pub fn normalize_angle(a: f64) -> f64 {
-    let r = a.rem_euclid(TAU);
+    // rem_euclid is an fmod call; within one turn of [0, 2pi) it is exactly
+    // `a` or `a + 2pi`, computed here directly (same bits).
+    let r = if a >= 0.0 && a < TAU {
+        a
+    } else if a < 0.0 && a > -TAU {
+        a + TAU
+    } else {
+        a.rem_euclid(TAU)
+    };
     // rem_euclid keeps the sign of a zero (-2pi -> -0.0) and may round up to TAU.
     if r >= TAU || r == 0.0 {
         0.0
@@ -329,6 +337,29 @@ mod tests {
         }
         assert!(c.max_curvature().0 < 1e-12);
         assert!((c.length() - 3.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn normalize_angle_fast_path_equals_rem_euclid() {
+        let mut s: u64 = 3;
+        for i in 0..200_000 {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0;
+            let a = match i % 4 {
+                0 => u * TAU,
+                1 => u * 3.0 * TAU,
+                2 => TAU * (1.0 - 1e-16 * u.abs()) * u.signum(),
+                _ => u * 1e-300,
+            };
+            let r = a.rem_euclid(TAU);
+            let slow = if r >= TAU || r == 0.0 { 0.0 } else { r };
+            assert_eq!(normalize_angle(a).to_bits(), slow.to_bits(), "{a:e}");
+        }
+        for a in [0.0, -0.0, TAU, -TAU, f64::MIN_POSITIVE, -f64::MIN_POSITIVE, 1e300, -1e300] {
+            let r = a.rem_euclid(TAU);
+            let slow = if r >= TAU || r == 0.0 { 0.0 } else { r };
+            assert_eq!(normalize_angle(a).to_bits(), slow.to_bits(), "{a:e}");
+        }
     }
 
     #[test]
