@@ -14,6 +14,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use phfast_core::batch::{self, Magnitudes};
+use phfast_core::kernel::{self, MetricsOut};
 use phfast_core::{from_poses, hermite_all, PlanarPH, Pose, Select, C};
 use std::hint::black_box;
 use std::time::Duration;
@@ -131,6 +132,25 @@ fn bench_batch(c: &mut Criterion) {
             let l = batch::lengths(&cs);
             let k = batch::max_curvatures(&cs);
             black_box((cs, l, k))
+        })
+    });
+    g.bench_with_input(BenchmarkId::new("poses_metrics_fused", n), &n, |b, _| {
+        let zero = curves[0];
+        let (mut cs, mut l, mut k, mut t) = (vec![zero; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        b.iter(|| {
+            let out =
+                MetricsOut { curves: &mut cs, lengths: &mut l, max_curvatures: &mut k, max_curvature_params: &mut t };
+            kernel::poses_metrics_rows(
+                black_box(&starts),
+                black_box(&goals),
+                Magnitudes::Chord,
+                Magnitudes::Chord,
+                Select::Rotation,
+                0..n,
+                out,
+            )
+            .unwrap();
+            black_box(k[n - 1])
         })
     });
     g.bench_with_input(BenchmarkId::new("poses_batch", n), &n, |b, _| {
