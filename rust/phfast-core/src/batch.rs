@@ -11,6 +11,9 @@ use crate::hermite::{self, Pose, Select};
 use crate::quintic::PlanarPH;
 use crate::C;
 use rayon::prelude::*;
+
+/// Sampling lives in its own module; re-exported here for existing callers.
+pub use crate::sampling::{bernstein5, sample_points};
 use std::ops::Range;
 
 /// Batches smaller than this run on the calling thread.
@@ -192,39 +195,6 @@ pub fn max_curvature_rates(curves: &[PlanarPH]) -> Vec<(f64, f64)> {
 
 pub fn rotation_indices(curves: &[PlanarPH]) -> Vec<f64> {
     map_indexed(curves.len(), |i| curves[i].rotation_index())
-}
-
-/// Bernstein basis of degree 5 at each parameter: `(M, 6)` row-major.
-pub fn bernstein5(ts: &[f64]) -> Vec<[f64; 6]> {
-    ts.iter()
-        .map(|&t| {
-            let s = 1.0 - t;
-            let (t2, s2) = (t * t, s * s);
-            [s2 * s2 * s, 5.0 * t * s2 * s2, 10.0 * t2 * s2 * s, 10.0 * t2 * t * s2, 5.0 * t2 * t2 * s, t2 * t2 * t]
-        })
-        .collect()
-}
-
-/// Points of every curve at every parameter, written to `out` as
-/// `(N, M, 2)` row-major (`out.len() == 2 N M`).
-pub fn sample_points(curves: &[PlanarPH], ts: &[f64], out: &mut [f64]) {
-    let basis = bernstein5(ts);
-    let m = ts.len();
-    debug_assert_eq!(out.len(), 2 * curves.len() * m);
-    fill_chunks(out, 2 * m, |i, row| {
-        let cp = curves[i].control_points();
-        let (xs, ys) = (cp.map(|z| z.re), cp.map(|z| z.im));
-        for (j, b) in basis.iter().enumerate() {
-            let mut x = 0.0;
-            let mut y = 0.0;
-            for k in 0..6 {
-                x += b[k] * xs[k];
-                y += b[k] * ys[k];
-            }
-            row[2 * j] = x;
-            row[2 * j + 1] = y;
-        }
-    });
 }
 
 /// Clearance of every curve from every obstacle, row-major `(N, K)`.

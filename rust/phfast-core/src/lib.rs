@@ -24,6 +24,7 @@ pub mod path;
 pub mod poly;
 pub mod quadrature;
 pub mod quintic;
+pub mod sampling;
 pub mod separation;
 pub mod spline;
 pub mod spline_solve;

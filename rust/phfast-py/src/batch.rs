@@ -2,10 +2,10 @@
 //! GIL released; metrics are computed on first access and cached.
 
 use crate::convert;
-use crate::errors::{from_core, guarded, invalid_input};
+use crate::errors::{from_core, invalid_input};
 use crate::limits;
 use crate::quintic::PyQuintic;
-use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
+use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
 use phfast_core::batch::{self, Magnitudes};
 use phfast_core::{PlanarPH, Pose, C};
 use pyo3::prelude::*;
@@ -140,40 +140,25 @@ impl PyBatch {
     }
 
     /// Points of every curve at the parameters ``t`` (each in [0, 1]):
-    /// ``(N, M, 2)`` for ``t`` of shape ``(M,)``, ``(N, 2)`` for a float.
+    /// ``(N, M, 2)`` for ``t`` of shape ``(M,)``, ``(N, 2)`` for a float (m).
     fn point<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (ts, scalar) = match convert::params(t, "t")? {
-            convert::Params::Scalar(v) => (vec![v], true),
-            convert::Params::Array(a) => {
-                if a.as_array().ndim() != 1 {
-                    return Err(invalid_input(format!(
-                        "t must be a float or a 1-D array, got shape {:?}",
-                        a.as_array().shape()
-                    )));
-                }
-                (a.as_array().iter().copied().collect(), false)
+        let params = convert::params(t, "t")?;
+        if let convert::Params::Array(a) = &params {
+            if a.ndim() != 1 {
+                let shape = a.shape().to_vec();
+                return Err(invalid_input(format!("t must be a float or a 1-D array, got shape {shape:?}")));
             }
-        };
+        }
+        let ts = convert::param_values(&params);
         let (n, m) = (self.curves.len(), ts.len());
-        // Sized before allocating; filled in chunks of curves without the
-        // GIL, Ctrl-C checked between chunks.
-        let mut flat = limits::zeros("t", &[n, m, 2])?;
-        let per_chunk = ((limits::CHUNK_ITEMS * 16) / m.max(1)).max(1);
+        let dims: &[usize] = if matches!(params, convert::Params::Scalar(_)) { &[n, 2] } else { &[n, m, 2] };
+        // Sized before allocating; written in place, in chunks of curves
+        // without the GIL, Ctrl-C checked between chunks.
+        let mut out = limits::FreshArray::new(py, "t", dims)?;
         let curves = &self.curves;
-        if m > 0 {
-            for (k, part) in flat.chunks_mut(per_chunk * 2 * m).enumerate() {
-                let lo = k * per_chunk;
-                let hi = (lo + per_chunk).min(n);
-                py.detach(|| guarded(|| batch::sample_points(&curves[lo..hi], &ts, part)))?;
-                py.check_signals()?;
-            }
-        }
-        let out = PyArray1::from_vec(py, flat);
-        if scalar {
-            Ok(out.reshape([n, 2])?.into_any())
-        } else {
-            Ok(out.reshape([n, m, 2])?.into_any())
-        }
+        let per_chunk = (limits::CHUNK_POINTS / m.max(1)).max(1);
+        limits::fill_rows(py, out.values(), 2 * m, per_chunk, |r, part| batch::sample_points(&curves[r], &ts, part))?;
+        Ok(out.into_any())
     }
 
     /// A new batch of the curves at ``indices`` (an integer array; negative

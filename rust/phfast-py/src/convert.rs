@@ -13,6 +13,8 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyList, PyString, PyTuple, PyType};
 
 use crate::pose::PyPose;
+use crate::seq;
+use std::borrow::Cow;
 
 fn describe(obj: &Bound<'_, PyAny>) -> String {
     let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
@@ -99,6 +101,12 @@ pub fn point(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<C> {
         }
         return Ok(c);
     }
+    if let Some([x, y]) = seq::small::<2>(obj) {
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(invalid_input(format!("{name} must be finite, got ({x}, {y})")));
+        }
+        return Ok(C::new(x, y));
+    }
     if obj.is_instance_of::<PyString>() {
         return Err(type_error(format!("{name} must be an (x, y) pair, got {}", describe(obj))));
     }
@@ -143,6 +151,11 @@ pub fn complex_triple(obj: &Bound<'_, PyAny>) -> PyResult<[C; 3]> {
 pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Pose> {
     if let Ok(p) = obj.cast::<PyPose>() {
         return Ok(p.get().0);
+    }
+    // Then tuples, lists and float64 rows read directly; anything else (and
+    // every error) through the general path.
+    if let Some([x, y, h]) = seq::small::<3>(obj) {
+        return Pose::new(x, y, h).map_err(|e| invalid_input(format!("{name}: {e}")));
     }
     if obj.is_instance_of::<PyString>() {
         return Err(type_error(format!("{name} must be a Pose or (x, y, heading), got {}", describe(obj))));
@@ -193,7 +206,14 @@ fn reject_nested_bools(obj: &Bound<'_, PyAny>, name: &str, depth: usize) -> PyRe
 }
 
 /// A `(N, k)` float64 array of finite values, as contiguous rows.
+/// Lists or tuples of `K`-tuples are read directly; if one is not finite,
+/// the general path names it.
 pub fn rows<const K: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f64; K]>> {
+    if let Some(rows) = seq::rows::<K>(obj) {
+        if rows.iter().all(|r| r.iter().all(|x| x.is_finite())) {
+            return Ok(rows);
+        }
+    }
     let a = array(obj, name)?;
     let v = a.as_array();
     if v.ndim() != 2 || v.shape()[1] != K {
@@ -342,10 +362,25 @@ pub fn params<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Params<'py>>
         check_params(&[t], name)?;
         return Ok(Params::Scalar(t));
     }
-    for &t in a.as_array().iter() {
-        if !(0.0..=1.0).contains(&t) {
-            return Err(invalid_input(format!("{name} must lie in [0, 1], got {t}")));
-        }
-    }
+    // Over the contiguous values when there are (an ndarray iterator over
+    // dynamic dimensions costs more than sampling the point).
+    check_params(&c_order(&a), name)?;
     Ok(Params::Array(a))
+}
+
+/// The parameters as one slice in C order (borrowed from a C-contiguous array).
+pub fn param_values<'a>(p: &'a Params<'_>) -> Cow<'a, [f64]> {
+    match p {
+        Params::Scalar(t) => Cow::Owned(vec![*t]),
+        Params::Array(a) => c_order(a),
+    }
+}
+
+/// The values of `a` in C (logical) order: borrowed when `a` is
+/// C-contiguous, else copied.
+pub fn c_order<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> Cow<'a, [f64]> {
+    match a.as_slice() {
+        Ok(v) if a.is_c_contiguous() => Cow::Borrowed(v),
+        _ => Cow::Owned(a.as_array().iter().copied().collect()),
+    }
 }

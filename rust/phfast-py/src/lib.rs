@@ -14,6 +14,8 @@ mod pose;
 mod queries;
 mod quintic;
 mod results;
+mod sampled;
+mod seq;
 mod shapes;
 mod spline;
 

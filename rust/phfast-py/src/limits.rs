@@ -8,7 +8,9 @@
 //! GIL and checks for signals between chunks, so Ctrl-C interrupts it within
 //! one chunk (well under 0.5 s).
 
-use crate::errors::core;
+use crate::errors::{core, guarded};
+use numpy::npyffi::{npy_intp, PY_ARRAY_API};
+use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods};
 use phfast_core::PhError;
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
@@ -19,6 +21,13 @@ pub const MAX_OUTPUT_BYTES: u128 = 8 << 30;
 
 /// Items per chunk of interruptible batch work (tens of milliseconds).
 pub const CHUNK_ITEMS: usize = 1 << 16;
+
+/// Points per chunk of interruptible sampling (about a millisecond).
+pub const CHUNK_POINTS: usize = 1 << 20;
+
+/// Outputs of fewer values than this are filled with the GIL held: releasing
+/// and re-taking it would cost more than the work.
+const DETACH_VALUES: usize = 1 << 13;
 
 /// `MemoryError` unless an array of `dims` elements of `elem_bytes` bytes
 /// fits the rule; `what` names the argument that sizes it.
@@ -111,6 +120,87 @@ pub fn fill_interruptible(
                 Ok(())
             })
         })?;
+        py.check_signals()?;
+    }
+    Ok(())
+}
+
+/// A float64 numpy array just allocated for a result and not yet seen by
+/// Python: the only handle to it, so its memory may be filled in place.
+///
+/// numpy's allocator is used (not a Rust `Vec` handed over afterwards): no
+/// copy, no zero-fill pass, and large arrays get numpy's huge-page advice
+/// (far fewer page faults on first touch). The values start uninitialised;
+/// every caller writes all of them before [`FreshArray::into_any`].
+pub struct FreshArray<'py> {
+    array: Bound<'py, PyArrayDyn<f64>>,
+    len: usize,
+}
+
+impl<'py> FreshArray<'py> {
+    /// A C-contiguous array of shape `dims`, sized by [`check_output`]
+    /// first (`what` names the argument that sizes it); `MemoryError` if
+    /// numpy cannot allocate it.
+    pub fn new(py: Python<'py>, what: &str, dims: &[usize]) -> PyResult<Self> {
+        let len = check_output(what, dims, std::mem::size_of::<f64>())?;
+        let mut shape: Vec<npy_intp> = dims.iter().map(|&d| d as npy_intp).collect();
+        let descr = numpy::dtype::<f64>(py).into_dtype_ptr();
+        // SAFETY: `shape` holds `dims.len()` dimensions, each at most
+        // MAX_OUTPUT_BYTES (so representable); PyArray_Empty steals `descr`
+        // and returns a new reference or NULL with an exception set.
+        let ptr = unsafe { PY_ARRAY_API.PyArray_Empty(py, shape.len() as _, shape.as_mut_ptr(), descr, 0) };
+        let any = unsafe { Bound::from_owned_ptr_or_err(py, ptr) }.map_err(|e| {
+            if e.is_instance_of::<PyMemoryError>(py) {
+                PyMemoryError::new_err(format!("{what}: could not allocate {len} float64 values"))
+            } else {
+                e
+            }
+        })?;
+        Ok(FreshArray { array: any.cast_into::<PyArrayDyn<f64>>()?, len })
+    }
+
+    /// Its values, in C order.
+    pub fn values(&mut self) -> &mut [f64] {
+        if self.len == 0 {
+            return &mut [];
+        }
+        // SAFETY: the array was made C-contiguous with `len` float64 values
+        // by `new` and no other handle to it exists (it has not been returned
+        // to Python), so this is the only view of its memory while `self` is
+        // borrowed. numpy's memory is plain bytes: every bit pattern is a
+        // valid f64.
+        unsafe { std::slice::from_raw_parts_mut(self.array.data(), self.len) }
+    }
+
+    /// The filled array, for Python.
+    pub fn into_any(self) -> Bound<'py, PyAny> {
+        self.array.into_any()
+    }
+}
+
+/// Fills `out`, rows of `stride` values, with `f(rows, part)` for
+/// consecutive ranges of at most `chunk` rows: without the GIL and checking
+/// for Ctrl-C between chunks when the output is large, panic-guarded
+/// always. `f` must write every value of `part` and may run rayon inside.
+pub fn fill_rows(
+    py: Python<'_>,
+    out: &mut [f64],
+    stride: usize,
+    chunk: usize,
+    f: impl Fn(Range<usize>, &mut [f64]) + Sync,
+) -> PyResult<()> {
+    if stride == 0 || out.is_empty() {
+        return Ok(());
+    }
+    let rows = out.len() / stride;
+    if out.len() < DETACH_VALUES {
+        return guarded(|| f(0..rows, out));
+    }
+    let chunk = chunk.max(1);
+    for (k, part) in out.chunks_mut(chunk.saturating_mul(stride)).enumerate() {
+        let lo = k * chunk;
+        let hi = lo + part.len() / stride;
+        py.detach(|| guarded(|| f(lo..hi, part)))?;
         py.check_signals()?;
     }
     Ok(())

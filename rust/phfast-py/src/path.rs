@@ -5,9 +5,10 @@ use crate::errors::{core, guarded, invalid_input, type_error, unless_interrupt};
 use crate::pose::PyPose;
 use crate::quintic::PyQuintic;
 use crate::results::PyClearance;
+use crate::sampled;
 use crate::shapes;
-use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use phfast_core::batch::fill_chunks;
 use phfast_core::hermite::{from_poses, Select};
 use phfast_core::path::Path;
 use phfast_core::{PlanarPH, Pose, C};
@@ -41,48 +42,43 @@ impl PyPath {
         let a = convert::array(s, "s")?;
         let len = self.path.length();
         let slack = 1e-12 * len.max(1.0);
-        for &v in a.as_array().iter() {
-            if !(v >= -slack && v <= len + slack) {
-                return Err(invalid_input(format!("s must lie in [0, length = {len}], got {v}")));
-            }
+        if let Some(v) = convert::c_order(&a).iter().find(|&&v| !(v >= -slack && v <= len + slack)) {
+            return Err(invalid_input(format!("s must lie in [0, length = {len}], got {v}")));
         }
         Ok(a)
     }
 
     /// `f(segment, t)` at the arc lengths `s`: a float for a float, an
-    /// array of `s`'s shape otherwise.
-    fn map_scalar<'py>(&self, s: &Bound<'py, PyAny>, f: impl Fn(&PlanarPH, f64) -> f64) -> PyResult<Bound<'py, PyAny>> {
+    /// array of `s`'s shape otherwise (filled in place, without the GIL when
+    /// large).
+    fn map_scalar<'py>(
+        &self,
+        s: &Bound<'py, PyAny>,
+        f: impl Fn(&PlanarPH, f64) -> f64 + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let py = s.py();
         let a = self.lengths_arg(s)?;
         let at = |x: f64| {
             let l = self.path.locate(x);
             f(&self.path.segments()[l.segment], l.t)
         };
-        if a.as_array().ndim() == 0 {
+        if a.ndim() == 0 {
             let v = guarded(|| at(*a.as_array().iter().next().unwrap_or(&0.0)))?;
             return Ok(PyFloat::new(py, v).into_any());
         }
-        Ok(guarded(|| a.as_array().mapv(at))?.into_pyarray(py).into_any())
+        let xs = convert::c_order(&a);
+        sampled::map_values(py, "s", &xs, a.shape(), at)
     }
 
-    fn map_vec<'py>(&self, s: &Bound<'py, PyAny>, f: impl Fn(f64) -> C) -> PyResult<Bound<'py, PyAny>> {
+    fn map_vec<'py>(&self, s: &Bound<'py, PyAny>, f: impl Fn(f64) -> C + Sync) -> PyResult<Bound<'py, PyAny>> {
         let py = s.py();
         let a = self.lengths_arg(s)?;
-        let v = a.as_array();
-        if v.ndim() == 0 {
-            let z = guarded(|| f(*v.iter().next().unwrap_or(&0.0)))?;
+        if a.ndim() == 0 {
+            let z = guarded(|| f(*a.as_array().iter().next().unwrap_or(&0.0)))?;
             return Ok(PyArray1::from_vec(py, vec![z.re, z.im]).into_any());
         }
-        let mut shape = v.shape().to_vec();
-        shape.push(2);
-        let mut out: Vec<f64> = crate::limits::with_capacity("s", 2 * v.len())?;
-        guarded(|| {
-            out.extend(v.iter().flat_map(|&x| {
-                let z = f(x);
-                [z.re, z.im]
-            }))
-        })?;
-        Ok(ArrayD::from_shape_vec(IxDyn(&shape), out).expect("shape matches").into_pyarray(py).into_any())
+        let xs = convert::c_order(&a);
+        sampled::map_points(py, "s", &xs, a.shape(), f)
     }
 }
 
@@ -227,18 +223,20 @@ impl PyPath {
         let l = self.path.locate(v);
         Ok((l.segment, l.t))
     }
-    /// ``n >= 2`` points ``(n, 2)`` equally spaced in arc length.
+    /// ``n >= 2`` points ``(n, 2)`` equally spaced in arc length (m).
     fn sample<'py>(&self, py: Python<'py>, n: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = convert::count(n, "n", 2)?;
         let len = self.path.length();
-        let mut flat = crate::limits::zeros("n", &[n, 2])?;
         let path = &self.path;
-        crate::limits::fill_interruptible(py, &mut flat, 2, crate::limits::CHUNK_ITEMS, |i, row| {
-            let z = path.point_at_length(len * i as f64 / (n - 1) as f64);
-            row[0] = z.re;
-            row[1] = z.im;
+        let mut out = crate::limits::FreshArray::new(py, "n", &[n, 2])?;
+        crate::limits::fill_rows(py, out.values(), 2, crate::limits::CHUNK_ITEMS, |r, part| {
+            fill_chunks(part, 2, |i, row| {
+                let z = path.point_at_length(len * (r.start + i) as f64 / (n - 1) as f64);
+                row[0] = z.re;
+                row[1] = z.im;
+            })
         })?;
-        PyArray1::from_vec(py, flat).reshape([n, 2])
+        Ok(out.into_any().cast_into::<PyArray2<f64>>()?)
     }
 
     /// Exact clearance from ``obstacle`` (a phfast obstacle).

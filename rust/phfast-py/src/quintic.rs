@@ -227,9 +227,11 @@ impl PyQuintic {
         pose_at(&self.curve, 1.0)
     }
 
-    /// Point ``r(t)`` (m): shape ``(2,)`` for a float, ``t.shape + (2,)``.
-    fn point<'py>(&self, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        params::vector(t, "t", |x| self.curve.point(x))
+    /// Point ``r(t)`` (m): shape ``(2,)`` for a float, ``t.shape + (2,)``
+    /// for an array; the Bernstein sum of ``QuinticBatch.point`` (the same
+    /// bits), computed without the GIL for large arrays.
+    fn point<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        crate::sampled::curve_points(py, &self.curve, t)
     }
 
     /// Derivative of ``r`` of the given order at ``t`` (order 0 = point).
@@ -315,30 +317,10 @@ impl PyQuintic {
             None => "arc".to_string(),
             Some(u) => convert::choice(u, "uniform", &["arc", "param"])?,
         };
-        let uniform = uniform.as_str();
         let n = convert::count(n, "n", 2)?;
-        // Sized before allocating; computed in chunks without the GIL, Ctrl-C
-        // checked between chunks.
-        let mut out = crate::limits::zeros("n", &[n, 2])?;
-        let (curve, len, arc) = (&self.curve, self.curve.length(), uniform == "arc");
-        let step = crate::limits::CHUNK_ITEMS;
-        for (k, part) in out.chunks_mut(2 * step).enumerate() {
-            let lo = k * step;
-            let hi = (lo + step).min(n);
-            py.detach(|| {
-                guarded(|| {
-                    let ts: Vec<f64> = if arc {
-                        let ss: Vec<f64> = (lo..hi).map(|i| len * i as f64 / (n - 1) as f64).collect();
-                        curve.params_at_lengths(&ss)
-                    } else {
-                        (lo..hi).map(|i| i as f64 / (n - 1) as f64).collect()
-                    };
-                    phfast_core::batch::sample_points(std::slice::from_ref(curve), &ts, part);
-                })
-            })?;
-            py.check_signals()?;
-        }
-        PyArray1::from_vec(py, out).reshape([n, 2])
+        // Sized before allocating; written in place in chunks without the
+        // GIL, Ctrl-C checked between chunks.
+        crate::sampled::curve_sample(py, &self.curve, n, uniform == "arc")
     }
 
     /// Exact clearance from ``obstacle`` (``Circle``, ``Rectangle``,
