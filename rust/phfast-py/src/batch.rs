@@ -5,7 +5,7 @@ use crate::convert;
 use crate::errors::{from_core, invalid_input};
 use crate::limits;
 use crate::quintic::PyQuintic;
-use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{Complex64, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use phfast_core::batch::{self, Magnitudes};
 use phfast_core::{PlanarPH, Pose, C};
 use pyo3::prelude::*;
@@ -142,15 +142,15 @@ impl PyBatch {
     /// Points of every curve at the parameters ``t`` (each in [0, 1]):
     /// ``(N, M, 2)`` for ``t`` of shape ``(M,)``, ``(N, 2)`` for a float (m).
     fn point<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let params = convert::params(t, "t")?;
-        if let convert::Params::Array(a) = &params {
-            if a.ndim() != 1 {
-                let shape = a.shape().to_vec();
+        let n = self.curves.len();
+        let params = convert::params_sized(t, "t", |shape| {
+            if shape.len() != 1 {
                 return Err(invalid_input(format!("t must be a float or a 1-D array, got shape {shape:?}")));
             }
-        }
-        let ts = convert::param_values(&params);
-        let (n, m) = (self.curves.len(), ts.len());
+            limits::check_output("t", &[n, shape[0], 2], 8).map(drop)
+        })?;
+        let ts = convert::param_values(&params, "t")?;
+        let m = ts.len();
         let dims: &[usize] = if matches!(params, convert::Params::Scalar(_)) { &[n, 2] } else { &[n, m, 2] };
         // Sized before allocating; written in place, in chunks of curves
         // without the GIL, Ctrl-C checked between chunks.

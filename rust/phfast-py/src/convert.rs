@@ -351,6 +351,17 @@ pub enum Params<'py> {
 }
 
 pub fn params<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Params<'py>> {
+    params_sized(obj, name, |_| Ok(()))
+}
+
+/// [`params`], calling `sized(shape)` with the parameters' shape before
+/// their values are checked or copied: an output too large to allocate is
+/// refused before any work.
+pub fn params_sized<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+    sized: impl FnOnce(&[usize]) -> PyResult<()>,
+) -> PyResult<Params<'py>> {
     if obj.cast::<PyFloat>().is_ok() || (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) {
         let t = real(obj, name)?;
         check_params(&[t], name)?;
@@ -362,25 +373,38 @@ pub fn params<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Params<'py>>
         check_params(&[t], name)?;
         return Ok(Params::Scalar(t));
     }
-    // Over the contiguous values when there are (an ndarray iterator over
-    // dynamic dimensions costs more than sampling the point).
-    check_params(&c_order(&a), name)?;
+    sized(a.shape())?;
+    // Over the contiguous values when they are (an ndarray iterator over
+    // dynamic dimensions costs more than sampling the point); never a copy.
+    match a.as_slice() {
+        Ok(ts) if a.is_c_contiguous() => check_params(ts, name)?,
+        _ => {
+            if let Some(t) = a.as_array().iter().find(|t| !(0.0..=1.0).contains(*t)) {
+                return Err(invalid_input(format!("{name} must lie in [0, 1], got {t}")));
+            }
+        }
+    }
     Ok(Params::Array(a))
 }
 
-/// The parameters as one slice in C order (borrowed from a C-contiguous array).
-pub fn param_values<'a>(p: &'a Params<'_>) -> Cow<'a, [f64]> {
+/// The parameters as one slice in C order (borrowed from a C-contiguous
+/// array); `name` names them if a copy cannot be allocated.
+pub fn param_values<'a>(p: &'a Params<'_>, name: &str) -> PyResult<Cow<'a, [f64]>> {
     match p {
-        Params::Scalar(t) => Cow::Owned(vec![*t]),
-        Params::Array(a) => c_order(a),
+        Params::Scalar(t) => Ok(Cow::Owned(vec![*t])),
+        Params::Array(a) => c_order(a, name),
     }
 }
 
 /// The values of `a` in C (logical) order: borrowed when `a` is
-/// C-contiguous, else copied.
-pub fn c_order<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> Cow<'a, [f64]> {
+/// C-contiguous, else copied (allocated fallibly).
+pub fn c_order<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, name: &str) -> PyResult<Cow<'a, [f64]>> {
     match a.as_slice() {
-        Ok(v) if a.is_c_contiguous() => Cow::Borrowed(v),
-        _ => Cow::Owned(a.as_array().iter().copied().collect()),
+        Ok(v) if a.is_c_contiguous() => Ok(Cow::Borrowed(v)),
+        _ => {
+            let mut v = crate::limits::with_capacity(name, a.len())?;
+            v.extend(a.as_array().iter().copied());
+            Ok(Cow::Owned(v))
+        }
     }
 }

@@ -38,11 +38,18 @@ pub fn extract(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Path> {
 }
 
 impl PyPath {
-    fn lengths_arg<'py>(&self, s: &Bound<'py, PyAny>) -> PyResult<numpy::PyReadonlyArrayDyn<'py, f64>> {
+    /// The arc lengths `s`, checked to lie on the path, for an output of
+    /// `per_value` float64 values per length (sized before any work).
+    fn lengths_arg<'py>(
+        &self,
+        s: &Bound<'py, PyAny>,
+        per_value: usize,
+    ) -> PyResult<numpy::PyReadonlyArrayDyn<'py, f64>> {
         let a = convert::array(s, "s")?;
+        crate::limits::check_output("s", &[a.len(), per_value], 8)?;
         let len = self.path.length();
         let slack = 1e-12 * len.max(1.0);
-        if let Some(v) = convert::c_order(&a).iter().find(|&&v| !(v >= -slack && v <= len + slack)) {
+        if let Some(v) = a.as_array().iter().find(|&&v| !(v >= -slack && v <= len + slack)) {
             return Err(invalid_input(format!("s must lie in [0, length = {len}], got {v}")));
         }
         Ok(a)
@@ -57,7 +64,7 @@ impl PyPath {
         f: impl Fn(&PlanarPH, f64) -> f64 + Sync,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = s.py();
-        let a = self.lengths_arg(s)?;
+        let a = self.lengths_arg(s, 1)?;
         let at = |x: f64| {
             let l = self.path.locate(x);
             f(&self.path.segments()[l.segment], l.t)
@@ -66,18 +73,18 @@ impl PyPath {
             let v = guarded(|| at(*a.as_array().iter().next().unwrap_or(&0.0)))?;
             return Ok(PyFloat::new(py, v).into_any());
         }
-        let xs = convert::c_order(&a);
+        let xs = convert::c_order(&a, "s")?;
         sampled::map_values(py, "s", &xs, a.shape(), at)
     }
 
     fn map_vec<'py>(&self, s: &Bound<'py, PyAny>, f: impl Fn(f64) -> C + Sync) -> PyResult<Bound<'py, PyAny>> {
         let py = s.py();
-        let a = self.lengths_arg(s)?;
+        let a = self.lengths_arg(s, 2)?;
         if a.ndim() == 0 {
             let z = guarded(|| f(*a.as_array().iter().next().unwrap_or(&0.0)))?;
             return Ok(PyArray1::from_vec(py, vec![z.re, z.im]).into_any());
         }
-        let xs = convert::c_order(&a);
+        let xs = convert::c_order(&a, "s")?;
         sampled::map_points(py, "s", &xs, a.shape(), f)
     }
 }

@@ -25,7 +25,8 @@ const ARC_PIECE: usize = 4096;
 /// an array give the same bits): shape `(2,)` for a float, `t.shape + (2,)`
 /// for an array.
 pub fn curve_points<'py>(py: Python<'py>, curve: &PlanarPH, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    let params = convert::params(t, "t")?;
+    let sized = |shape: &[usize]| limits::check_output("t", &[shape, &[2]].concat(), 8).map(drop);
+    let params = convert::params_sized(t, "t", sized)?;
     let a = match &params {
         Params::Scalar(v) => {
             let mut z = [0.0; 2];
@@ -36,7 +37,7 @@ pub fn curve_points<'py>(py: Python<'py>, curve: &PlanarPH, t: &Bound<'py, PyAny
     };
     let mut dims = a.shape().to_vec();
     dims.push(2);
-    let ts = convert::param_values(&params);
+    let ts = convert::param_values(&params, "t")?;
     let mut out = FreshArray::new(py, "t", &dims)?;
     limits::fill_rows(py, out.values(), 2, limits::CHUNK_POINTS, |r, part| {
         sample_points(from_ref(curve), &ts[r], part)
