@@ -26,6 +26,7 @@ pub mod path;
 pub mod poly;
 pub mod quadrature;
 pub mod quintic;
+pub mod sampling;
 pub mod select;
 pub mod separation;
 pub mod spline;
