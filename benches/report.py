@@ -158,6 +158,13 @@ def measure_peers(quick: bool, have: dict[str, str | None]) -> tuple[dict[str, f
     t["numpy_single"] = per_call(lambda: [peers.numpy_single(a, b) for a, b in few], ms, k, len(few))
     for name, fn in (("clothoid_single", peers.clothoid_single), ("clothoid_single_raw", peers.clothoid_single_raw)):
         t[name] = per_call(lambda f=fn: [f(a, b) for a, b in tup], ms, k, len(tup)) if have["pyclothoids"] else None
+    paths, speeds = api.swarm_paths()
+    d_cut, d_all = api.separation(paths, speeds, 10.0), api.separation(paths, speeds, None)
+    near = d_all < 10.0
+    notes["separation"] = (f"{int(near.sum()) // 2} pairs come within 10 m; with the cutoff their distances are "
+                           f"{'bitwise equal to' if (d_cut[near] == d_all[near]).all() else 'NOT equal to'} the "
+                           f"all-pairs ones, and every other pair gets a value >= 10 m: "
+                           f"{bool((d_cut[~near] >= 10.0).all())}")
     measure_sampling(sz, ms, k, have, t, notes)
     measure_clearance(sz, ms, k, have, t, notes)
     return t, notes
@@ -270,12 +277,13 @@ def main(argv=None) -> int:
         print(json.dumps(measure_phfast(args.quick)))
         return 0
     have = peers.available()
-    t_start = time.perf_counter()
+    t_start, load0 = time.perf_counter(), os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     ph = run_workers(args.quick)
     peer_t, notes = measure_peers(args.quick, have)
     sw = sweep_figure(args)
     report = render.build(machine(have, args), sizes(args.quick), ph, peer_t, notes, sw)
     report["meta"]["elapsed_s"] = round(time.perf_counter() - t_start, 1)
+    report["meta"]["load_average_start"] = load0
     out_json = args.json or args.out.with_name("report.json")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     out_json.write_text(json.dumps(report, indent=1) + "\n")
