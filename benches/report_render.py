@@ -189,9 +189,9 @@ def markdown(rep: dict) -> str:
             ratio = "-" if s is None or ref is None else f"{s / ref:.3g}"
             cells = (r["impl"], r["computes"], _time(s), rate, ratio)
             out.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
-        out.append("")
         if it["scaling"]:
             sc = it["scaling"]
+            out.append("")
             out.append(f"Thread scaling: {_time(sc['t1'])} on 1 thread, {_time(sc['t2'])} on 2: "
                        f"**{sc['speedup']:.2f}x**.")
         for n in it["notes"]:
