@@ -123,30 +123,32 @@ def crossing_popups(n: int, seed: int) -> SwarmScenario:
     return dataclasses.replace(base, popups=tuple(pops), sensor_range=40.0, name=f"crossing {n}+{n} with pop-ups (seed {seed})")
 
 
-def main() -> None:
+def main(workers: int = 1) -> None:
     """Prints each fair scene's outcome, the feasible rates of plans and of
-    flights with pop-ups, and the mean length over the vehicles' own paths."""
-    import time
+    flights with pop-ups, and the mean length over the vehicles' own paths.
+    The scenes are planned (and flown) on ``workers`` spawned processes."""
+    from phfast.experiments import swarm_study
 
     ok, ratios = 0, []
-    scenes_ = list(scenes())
-    for name, sc in scenes_:
-        t0 = time.perf_counter()
-        p = phfast.plan_swarm(sc)
-        dt = time.perf_counter() - t0
+    for r in swarm_study(list(scenes()), workers=workers):
+        p, sc = r.plan, r.plan.scenario
         ok += p.feasible
         own = [phfast.plan(sc.starts[i], sc.goals[i], sc.obstacles, sc.kappa_max, sc.d_safe).length for i in range(sc.n)]
         ratios.append(float(np.mean([v.length for v in p.vehicles]) / np.mean(own)))
-        print(f"{name:44s} {'ok' if p.feasible else 'NO'} {dt * 1e3:8.1f} ms  L/L_own {ratios[-1]:.4f}  {p.reason or ''}"[:170])
-    flights, done = list(popup_scenes()), 0
-    for name, sc in flights:
-        p = phfast.plan_swarm(sc)
-        tl = phfast.simulate(p) if p.feasible else None
-        done += bool(tl is not None and tl.feasible)
-        print(f"{name:44s} flight {'ok' if tl is not None and tl.feasible else 'NO'}  {(tl.reason if tl else p.reason) or ''}"[:170])
-    print(f"plans feasible: {ok}/{len(scenes_)}; flights with pop-ups completed feasibly: {done}/{len(flights)}; "
+        print(f"{r.name:44s} {'ok' if p.feasible else 'NO'} {r.plan_seconds * 1e3:8.1f} ms  L/L_own {ratios[-1]:.4f}  "
+              f"{p.reason or ''}"[:170])
+    flights = swarm_study(list(popup_scenes()), fly=True, workers=workers)
+    for r in flights:
+        print(f"{r.name:44s} flight {'ok' if r.flown_feasibly else 'NO'}  "
+              f"{(r.flight.reason if r.flight else r.plan.reason) or ''}"[:170])
+    done = sum(r.flown_feasibly for r in flights)
+    print(f"plans feasible: {ok}/{len(ratios)}; flights with pop-ups completed feasibly: {done}/{len(flights)}; "
           f"mean length / vehicles' own paths: median {np.median(ratios):.4f}, worst {max(ratios):.4f}")
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--workers", type=int, default=1, help="spawned worker processes (default: %(default)s)")
+    main(ap.parse_args().workers)

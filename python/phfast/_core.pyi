@@ -273,6 +273,10 @@ class Clearance:
     intersects: bool
     segment: int
     s: float
+    @staticmethod
+    def _from_fields(
+        distance: float, t: float, point: tuple[float, float], intersects: bool, segment: int, s: float
+    ) -> Clearance: ...
 
 class Separation:
     distance: float
@@ -281,6 +285,11 @@ class Separation:
     point_a: tuple[float, float]
     point_b: tuple[float, float]
     certified: bool
+    @staticmethod
+    def _from_fields(
+        distance: float, s_a: float, s_b: float, point_a: tuple[float, float], point_b: tuple[float, float],
+        certified: bool,
+    ) -> Separation: ...
 
 class TimedSeparation:
     distance: float
@@ -288,6 +297,10 @@ class TimedSeparation:
     point_a: tuple[float, float]
     point_b: tuple[float, float]
     certified: bool
+    @staticmethod
+    def _from_fields(
+        distance: float, time: float, point_a: tuple[float, float], point_b: tuple[float, float], certified: bool
+    ) -> TimedSeparation: ...
 
 class MovingClearance:
     distance: float
@@ -295,6 +308,10 @@ class MovingClearance:
     point: tuple[float, float]
     intersects: bool
     certified: bool
+    @staticmethod
+    def _from_fields(
+        distance: float, time: float, point: tuple[float, float], intersects: bool, certified: bool
+    ) -> MovingClearance: ...
 
 class RationalOffset:
     """Exact offset of a PH quintic: a rational Bezier curve of degree 9."""
@@ -306,6 +323,10 @@ class RationalOffset:
     @property
     def points(self) -> _F64: ...
     def point(self, t: float | npt.ArrayLike) -> _F64: ...
+    @staticmethod
+    def _from_fields(
+        distance: float, weights: Sequence[float], points: Sequence[tuple[float, float]]
+    ) -> RationalOffset: ...
 
 class PHPath:
     """A G1 chain of PH quintics, parameterised by arc length s (m)."""

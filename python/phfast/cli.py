@@ -2,9 +2,10 @@
 
 ::
 
-    phfast paper [--out DIR] [--quick]          # the paper's experiment: tables, figures, report.md
+    phfast paper [--out DIR] [--quick] [--workers N | --dask ADDRESS]   # the paper's experiment
     phfast plan SCENARIO.toml [--method M] [--json FILE] [--plot FILE]
     phfast sweep SCENARIO.toml [--step DEG] [--start-range A B] [--goal-range A B] [--out DIR]
+                 [--workers N | --dask ADDRESS]
     phfast --version
 
 Scenario files: see :mod:`phfast.scenario` (and ``examples/README.md``).
@@ -27,7 +28,9 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Executor
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -230,6 +233,28 @@ def _check_workers(n: int) -> None:
         raise UsageError(f"--workers must be in [1, {MAX_WORKERS}], got {n}")
 
 
+def _workers(args: argparse.Namespace) -> int:
+    return DEFAULT_WORKERS if args.workers is None else args.workers
+
+
+@contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
+    """The executor of ``--dask ADDRESS`` (its client closed after), or None:
+    the study then runs on ``--workers`` local processes."""
+    if not getattr(args, "dask", None):
+        _check_workers(_workers(args))
+        yield None
+        return
+    from .experiments.cluster import dask_executor
+
+    with ExitStack() as stack:
+        try:
+            executor = stack.enter_context(dask_executor(args.dask))
+        except (ImportError, InvalidInputError) as e:  # no distributed, no scheduler there
+            raise UsageError(f"--dask: {e}") from None
+        yield executor
+
+
 def _scenario(path: str):
     from .scenario import load_scenario
 
@@ -256,9 +281,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
         bar.clear()
         print(msg, flush=True)
 
-    _check_workers(args.workers)
-    t0 = time.perf_counter()
-    res = run_paper(out, quick=args.quick, progress=bar, log=log, workers=args.workers)
+    with _executor(args) as executor:
+        t0 = time.perf_counter()
+        res = run_paper(out, quick=args.quick, progress=bar, log=log, workers=_workers(args), executor=executor)
     bar.close()
     figures = res.get("figures") or []
     print(f"report: {out / 'report.md'}  ({time.perf_counter() - t0:.1f} s)")
@@ -350,7 +375,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .experiments import SWEEP_METHODS, markdown_table, sweep, write_csv
 
-    _check_workers(args.workers)
+    if not getattr(args, "dask", None):
+        _check_workers(_workers(args))
     sdeg = heading_grid(args.start_range[0], args.start_range[1], args.step)
     gdeg = heading_grid(args.goal_range[0], args.goal_range[1], args.step)
     if len(sdeg) * len(gdeg) > MAX_PAIRS:
@@ -371,7 +397,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     bar = ProgressBar("sweep")
-    res = sweep(sc, sdeg, gdeg, methods=methods, progress=bar, workers=args.workers)
+    with _executor(args) as executor:
+        res = sweep(sc, sdeg, gdeg, methods=methods, progress=bar, workers=_workers(args), executor=executor)
     bar.close()
     rows = res.summary()
     print(markdown_table(rows), end="")
@@ -511,6 +538,22 @@ def _method_choices() -> tuple[str, ...]:
     return METHODS
 
 
+#: Local worker processes of ``phfast paper`` and ``phfast sweep``.
+DEFAULT_WORKERS = 2
+
+
+def _add_where(p: argparse.ArgumentParser, what: str) -> None:
+    """``--workers N`` or (exclusive) ``--dask ADDRESS``: where ``what`` runs."""
+    where = p.add_mutually_exclusive_group()
+    # default None, not 2: argparse takes an explicit value equal to the
+    # default for "not given" and would then allow it with --dask.
+    where.add_argument("--workers", type=int, default=None, metavar="N",
+                       help=f"local worker processes for {what} (spawned; 1: in this process; default: {DEFAULT_WORKERS})")
+    where.add_argument("--dask", metavar="ADDRESS",
+                       help=f"run {what} on a Dask cluster: its scheduler's address, e.g. tcp://host:8786 (the workers "
+                       "need phfast; needs pip install 'phfast[dask]'); the numbers equal a local run's")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="phfast",
@@ -526,7 +569,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "and writes Markdown/CSV tables, figures (with matplotlib) and report.md to DIR.")
     pp.add_argument("--out", default="phfast-paper", metavar="DIR", help="output directory (default: %(default)s)")
     pp.add_argument("--quick", action="store_true", help="coarse sweeps (seconds instead of minutes)")
-    pp.add_argument("--workers", type=int, default=2, help="worker processes for the sweeps (default: %(default)s)")
+    _add_where(pp, "the sweeps")
     pp.set_defaults(func=cmd_paper)
 
     pl = sub.add_parser("plan", help="plan one scenario file and print a summary",
@@ -548,7 +591,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="start headings, degrees (default: 0 360)")
     sw.add_argument("--goal-range", type=float, nargs=2, default=(0.0, 360.0), metavar=("A", "B"),
                     help="goal headings, degrees (default: 0 360)")
-    sw.add_argument("--workers", type=int, default=2, help="threads (default: %(default)s)")
+    _add_where(sw, "the sweep")
     sw.add_argument("--out", default="phfast-sweep", metavar="DIR", help="output directory (default: %(default)s)")
     sw.set_defaults(func=cmd_sweep)
 

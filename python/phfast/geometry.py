@@ -99,6 +99,10 @@ class _ShapeBacked:
         # obstacles travel to worker processes.
         return type(self), tuple(getattr(self, f.name) for f in fields(self) if f.init)  # type: ignore[arg-type]
 
+    def __dask_tokenize__(self) -> tuple[Any, ...]:
+        # Dask names a task by its arguments: the public fields, as pickled.
+        return (type(self).__qualname__, *self.__reduce__()[1])
+
 
 @dataclass(frozen=True)
 class Circle(_ShapeBacked):

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from concurrent.futures import Executor
 from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
@@ -62,17 +63,24 @@ def run_paper(
     progress: Progress | None = None,
     log: Callable[[str], None] = print,
     workers: int = 2,
+    executor: Executor | None = None,
 ) -> dict[str, Any]:
     """Runs the experiment and writes tables (Markdown, CSV), sweep arrays
     (``.npz``), figures (with matplotlib) and ``report.md`` to ``out_dir``.
     ``quick`` uses coarse sweeps and a reduced sensitivity grid (for tests).
-    Returns the tables it wrote."""
+    The sweeps, the sensitivity and the continuity study run on
+    ``executor`` (any ``concurrent.futures.Executor``, e.g. a Dask client's
+    ``get_executor()``; left open) if given, else on a pool of ``workers``
+    spawned processes (in this process for ``workers=1``): the tables do not
+    depend on which. Returns the tables it wrote."""
     if isinstance(out_dir, bool) or not isinstance(out_dir, (str, os.PathLike)):
         raise TypeError(f"out_dir must be a directory name (str or os.PathLike), got {va.describe(out_dir)}")
     quick = va.check_flag(quick, "quick")
     va.check_callable(progress, "progress")
     va.check_callable(log, "log", allow_none=False)
     workers = int(va.check_count(workers, "workers", 1, maximum=va.MAX_WORKERS) or 1)
+    if executor is not None and not isinstance(executor, Executor):
+        raise TypeError(f"executor must be a concurrent.futures.Executor or None, got {va.describe(executor)}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sc = paper_scenario()
@@ -97,8 +105,8 @@ def run_paper(
     full = np.arange(0.0, 360.0, 30.0 if quick else 5.0)
     q1 = np.arange(0.0, 90.0, 15.0 if quick else 2.5)
     with ExitStack() as stack:
-        pool = process_pool(workers) if workers > 1 else None
-        if pool is not None:
+        pool = executor if executor is not None else process_pool(workers) if workers > 1 else None
+        if pool is not None and executor is None:
             stack.callback(pool.shutdown)
             # On Ctrl-C or an error, the workers are stopped, not waited for.
             stack.push(_stop_on_error(pool))
@@ -109,9 +117,9 @@ def run_paper(
         log("sensitivity: kappa_max x d_safe ...")
         sens_kw: dict[str, Any] = {"q1_step": 30.0, "kappas": (0.2, 0.3), "d_safes": (1.0,)} if quick else {"q1_step": 10.0}
         sens = sensitivity(sc, progress=progress, workers=workers, executor=pool, **sens_kw)
-    q1_g2 = np.arange(0.0, 90.0, 30.0 if quick else 5.0)
-    log(f"continuity: G1 and G2 joins over {len(q1_g2)} x {len(q1_g2)} first-quadrant heading pairs ...")
-    continuity = continuity_study(sc, q1_g2, q1_g2, progress=progress)
+        q1_g2 = np.arange(0.0, 90.0, 30.0 if quick else 5.0)
+        log(f"continuity: G1 and G2 joins over {len(q1_g2)} x {len(q1_g2)} first-quadrant heading pairs ...")
+        continuity = continuity_study(sc, q1_g2, q1_g2, progress=progress, workers=workers, executor=pool)
     _save(continuity, out, "continuity")
     summary = [dict(r, grid="full circle") for r in sw_full.summary()] + [dict(r, grid="first quadrant") for r in sw_q1.summary()]
     _save(summary, out, "sweep_summary")

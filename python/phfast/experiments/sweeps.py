@@ -5,12 +5,9 @@ planned by each method, feasibility under both definitions
 from __future__ import annotations
 
 import math
-import signal
 import time
-from collections.abc import Callable, Iterable, Sequence
-import multiprocessing
-from concurrent.futures import Executor, ProcessPoolExecutor
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,6 +18,7 @@ from ..cases import SAFE_CASES
 from ..errors import InvalidInputError
 from ..planning.api import _CURVATURE_OPTIONS, _WAYPOINT_OPTIONS, check_options
 from ..planning import free_length, plan_curvature, plan_waypoint
+from .cluster import abort_pool, check_where, process_pool, task_map
 from .methods import CAP_RATIO
 from .scenes import Scenario
 
@@ -142,36 +140,6 @@ def _plan_row(sc: Scenario, sd: float, gdeg: np.ndarray, methods: dict[str, dict
     return [_plan_pair(sc, sd, gd, methods) for gd in gdeg]
 
 
-def _worker_init() -> None:
-    """Workers leave Ctrl-C to the parent (which cancels the sweep): no
-    traceback from every worker."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def process_pool(workers: int) -> ProcessPoolExecutor:
-    """A pool of ``workers`` spawned processes for sweeps (spawned, not
-    forked: a fork would copy the Rust thread pool's state, not its threads)."""
-    n = int(v.check_count(workers, "workers", 1, maximum=v.MAX_WORKERS) or 1)
-    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init)
-
-
-def abort_pool(pool: Executor) -> None:
-    """Stops a pool at once (an interrupt or an error): pending rows are
-    cancelled and a process pool's workers are terminated, not waited for."""
-    # The workers first: the pool's manager thread then sees them gone,
-    # fails what was left and ends, so the shutdown below returns at once.
-    # Called while an exception (Ctrl-C) is in flight: it never raises.
-    for proc in list((getattr(pool, "_processes", None) or {}).values()):
-        try:
-            proc.terminate()
-        except Exception:  # already gone
-            pass
-    try:
-        pool.shutdown(wait=True, cancel_futures=True)
-    except Exception:
-        pass
-
-
 def check_methods(methods: Any, kinds: Sequence[str]) -> dict[str, dict[str, Any]]:
     """``methods``: label -> planner arguments (``method`` one of ``kinds``
     and valid options for it), checked before anything runs."""
@@ -222,9 +190,7 @@ def sweep(
     gdeg = v.as_real_array(goal_deg, "goal_deg", (None,), min_len=1, max_len=v.MAX_PAIRS)
     v.check_size(len(sdeg) * len(gdeg), "start_deg x goal_deg", v.MAX_PAIRS, "heading pairs")
     v.check_callable(progress, "progress")
-    workers = int(v.check_count(workers, "workers", 1, maximum=v.MAX_WORKERS) or 1)
-    if executor is not None and not isinstance(executor, Executor):
-        raise TypeError(f"executor must be a concurrent.futures.Executor or None, got {v.describe(executor)}")
+    workers = check_where(workers, executor)
     shape = (len(sdeg), len(gdeg))
     feas = {m: np.zeros(shape, bool) for m in methods}
     energy = {m: np.full(shape, np.nan) for m in methods}
@@ -232,15 +198,8 @@ def sweep(
     case = np.empty(shape, dtype="<U2")
     l_free = np.full(shape, np.inf)
     t0 = time.perf_counter()
-    own = None
-    if executor is None and workers > 1 and len(sdeg) > 1:
-        own = executor = process_pool(workers)
-    try:
-        rows: Iterable[list[Any]]
-        if executor is None:
-            rows = (_plan_row(sc, s, gdeg, methods) for s in sdeg)
-        else:
-            rows = executor.map(_plan_row, *zip(*[(sc, s, gdeg, methods) for s in sdeg]))
+    with task_map(workers, executor, len(sdeg)) as run:
+        rows = run(_plan_row, *zip(*[(sc, s, gdeg, methods) for s in sdeg]))
         for i, row in enumerate(rows):
             for j, (res, c, lf) in enumerate(row):
                 for m, (ok, ln, en) in res.items():
@@ -248,12 +207,4 @@ def sweep(
                 case[i, j], l_free[i, j] = c, lf
             if progress:
                 progress((i + 1) * shape[1], shape[0] * shape[1])
-    except BaseException:  # Ctrl-C, an error in a row: stop the own pool at once
-        if own is not None:
-            abort_pool(own)
-            own = None
-        raise
-    finally:
-        if own is not None:
-            own.shutdown(cancel_futures=True)
     return SweepResult(sdeg, gdeg, feas, energy, length, case, l_free, time.perf_counter() - t0)

@@ -274,6 +274,25 @@ pub struct PyOffset(pub RationalOffset);
 
 #[pymethods]
 impl PyOffset {
+    /// The offset from its fields (unpickling): finite values, weights > 0.
+    #[staticmethod]
+    fn _from_fields(distance: f64, weights: [f64; 10], points: [(f64, f64); 10]) -> PyResult<Self> {
+        let finite = distance.is_finite() && points.iter().all(|(x, y)| x.is_finite() && y.is_finite());
+        if !finite || !weights.iter().all(|w| w.is_finite() && *w > 0.0) {
+            return Err(invalid_input("RationalOffset fields must be finite, with weights > 0"));
+        }
+        let points = points.map(|(x, y)| C::new(x, y));
+        Ok(PyOffset(RationalOffset { distance, weights, points }))
+    }
+
+    /// Pickles as its distance, weights and control points (to the bit).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (f64, [f64; 10], [(f64, f64); 10]))> {
+        let o = &slf.get().0;
+        let points = o.points.map(|z| (z.re, z.im));
+        Ok((slf.get_type().getattr("_from_fields")?, (o.distance, o.weights, points)))
+    }
+
     /// Signed offset distance (m).
     #[getter]
     fn distance(&self) -> f64 {

@@ -39,6 +39,21 @@ impl PyClearance {
 
 #[pymethods]
 impl PyClearance {
+    /// The record from its fields (unpickling).
+    #[staticmethod]
+    fn _from_fields(distance: f64, t: f64, point: (f64, f64), intersects: bool, segment: usize, s: f64) -> Self {
+        PyClearance { distance, t, point, intersects, segment, s }
+    }
+
+    /// Pickles as its fields.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (f64, f64, (f64, f64), bool, usize, f64))> {
+        let c = slf.get();
+        Ok((slf.get_type().getattr("_from_fields")?, (c.distance, c.t, c.point, c.intersects, c.segment, c.s)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Clearance(distance={:?}, intersects={}, segment={}, t={:?}, s={:?}, point={:?})",
@@ -80,6 +95,28 @@ impl From<Separation> for PySeparation {
 
 #[pymethods]
 impl PySeparation {
+    /// The record from its fields (unpickling).
+    #[staticmethod]
+    fn _from_fields(
+        distance: f64,
+        s_a: f64,
+        s_b: f64,
+        point_a: (f64, f64),
+        point_b: (f64, f64),
+        certified: bool,
+    ) -> Self {
+        PySeparation { distance, s_a, s_b, point_a, point_b, certified }
+    }
+
+    /// Pickles as its fields.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (f64, f64, f64, (f64, f64), (f64, f64), bool))> {
+        let s = slf.get();
+        Ok((slf.get_type().getattr("_from_fields")?, (s.distance, s.s_a, s.s_b, s.point_a, s.point_b, s.certified)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Separation(distance={:?}, s_a={:?}, s_b={:?}, certified={})",
@@ -116,6 +153,21 @@ impl From<TimedSeparation> for PyTimedSeparation {
 
 #[pymethods]
 impl PyTimedSeparation {
+    /// The record from its fields (unpickling).
+    #[staticmethod]
+    fn _from_fields(distance: f64, time: f64, point_a: (f64, f64), point_b: (f64, f64), certified: bool) -> Self {
+        PyTimedSeparation { distance, time, point_a, point_b, certified }
+    }
+
+    /// Pickles as its fields.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (f64, f64, (f64, f64), (f64, f64), bool))> {
+        let s = slf.get();
+        Ok((slf.get_type().getattr("_from_fields")?, (s.distance, s.time, s.point_a, s.point_b, s.certified)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "TimedSeparation(distance={:?}, time={:?}, certified={})",
@@ -150,6 +202,19 @@ impl From<MovingClearance> for PyMovingClearance {
 
 #[pymethods]
 impl PyMovingClearance {
+    /// The record from its fields (unpickling).
+    #[staticmethod]
+    fn _from_fields(distance: f64, time: f64, point: (f64, f64), intersects: bool, certified: bool) -> Self {
+        PyMovingClearance { distance, time, point, intersects, certified }
+    }
+
+    /// Pickles as its fields.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (f64, f64, (f64, f64), bool, bool))> {
+        let m = slf.get();
+        Ok((slf.get_type().getattr("_from_fields")?, (m.distance, m.time, m.point, m.intersects, m.certified)))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "MovingClearance(distance={:?}, time={:?}, intersects={}, certified={})",
