@@ -283,10 +283,13 @@ pub fn min_clearance_of(
     // Only obstacles whose box is no farther than the exact clearance of
     // the nearest box can hold the minimum: sort just those.
     let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
+    // The nearest obstacle's clearance, once: the bound, then the first
+    // candidate of the loop below (it heads the order).
+    let mut nearest_clearance: Option<Clearance> = None;
     let bound = match (nearest, cutoff) {
         (Some(j), Some(c)) if lbs[j] > c => lbs[j],
-        (Some(j), Some(c)) => clearance::clearance_up_to(curve, &shapes[j], c).distance,
-        (Some(j), None) => clearance::clearance(curve, &shapes[j]).distance,
+        (Some(j), Some(c)) => nearest_clearance.insert(clearance::clearance_up_to(curve, &shapes[j], c)).distance,
+        (Some(j), None) => nearest_clearance.insert(clearance::clearance(curve, &shapes[j])).distance,
         (None, _) => f64::INFINITY,
     };
     // The nearest box always (its lower bound may round above its exact
@@ -307,9 +310,11 @@ pub fn min_clearance_of(
                 break;
             }
         }
-        let c = match cutoff {
-            Some(cut) => clearance::clearance_up_to(curve, &shapes[j], cut),
-            None => clearance::clearance(curve, &shapes[j]),
+        let known = if Some(j) == nearest { nearest_clearance.take() } else { None };
+        let c = match (known, cutoff) {
+            (Some(c), _) => c,
+            (None, Some(cut)) => clearance::clearance_up_to(curve, &shapes[j], cut),
+            (None, None) => clearance::clearance(curve, &shapes[j]),
         };
         let better = match &best {
             None => true,
