@@ -781,3 +781,90 @@ def test_offset_validation():
     np.testing.assert_allclose(LINE.offset(0.0).point(t), LINE.point(t), atol=1e-14)
     with pytest.raises(InvalidInputError, match="t"):
         LINE.offset(0.5).point(1.5)
+
+
+# ---------------------------------------------------------------------------
+# Near contact and the cutoff (issue 12): refined brute force, same verdicts
+# ---------------------------------------------------------------------------
+def refined_min(c: phfast.PHQuintic, ob, n: int = 20_001) -> float:
+    """Minimum distance by dense sampling, then golden-section refinement
+    around every sampled local minimum (numpy only, no polynomials)."""
+    t = np.linspace(0.0, 1.0, n)
+    d = ref_distance(ob, ref_points(c, t))
+    best = float(min(d[0], d[-1]))
+    g = 0.5 * (math.sqrt(5.0) - 1.0)
+    f = lambda u: float(ref_distance(ob, ref_points(c, np.array([u])))[0])  # noqa: E731
+    for i in np.nonzero((d[1:-1] <= d[:-2]) & (d[1:-1] <= d[2:]))[0] + 1:
+        a, b = t[i - 1], t[i + 1]
+        for _ in range(80):
+            x, y = b - g * (b - a), a + g * (b - a)
+            if f(x) <= f(y):
+                b = y
+            else:
+                a = x
+        best = min(best, f(0.5 * (a + b)))
+    return best
+
+
+@pytest.mark.parametrize("idx", range(0, len(SAMPLE_CURVES), 2), ids=SAMPLE_IDS[::2])
+@pytest.mark.parametrize("gap_rel", [1e-6, 1e-3, 0.2])
+def test_near_contact_clearance_matches_refined_brute_force(idx, gap_rel):
+    """Small gaps, where the distance is a small difference of large
+    coordinates: circles, convex and non-convex polygons, also moved far
+    from the origin."""
+    base = SAMPLE_CURVES[idx]
+    L = base.length
+    for shift in (0.0, 700.0):
+        p0, w = base.p0, base.w
+        c = P((p0[0] + shift, p0[1] - shift), w) if shift else base
+        for t0 in (0.3, 0.72):
+            p = np.array(c.point(t0))
+            n = np.array(c.normal(t0))
+            size = 0.2 * L
+            gap = gap_rel * L
+            q = p + n * (size + gap)
+            obs = [
+                Circle(tuple(q), size),
+                Polygon([tuple(p + n * gap + size * np.array(v)) for v in [(-1, 0.0), (1, 0.0), (0.3, 1.5)]]) if n[1] >= 0 else None,
+                Rectangle(tuple(p + n * (gap + 0.5 * size)), size, size, math.atan2(n[1], n[0])),
+            ]
+            for ob in obs:
+                if ob is None:
+                    continue
+                cl = c.clearance(ob)
+                if cl.intersects:
+                    continue
+                ref = refined_min(c, ob)
+                scale = scene_scale(c, ob)
+                assert abs(cl.distance - ref) <= 1e-9 * ref + 1e-14 * scale, (idx, shift, t0, type(ob).__name__, cl.distance, ref)
+
+
+def test_min_clearance_cutoff_gives_the_same_verdicts():
+    """With a cutoff, curves within it get the exact minimum and index of
+    the full query, bit for bit; the others a lower bound above it."""
+    rng = np.random.default_rng(12)
+    n = 400
+    starts = np.column_stack([rng.uniform(0, 200, n), rng.uniform(0, 200, n), rng.uniform(-3, 3, n)])
+    ang = starts[:, 2] + rng.uniform(-1, 1, n)
+    chord = rng.uniform(5, 30, n)
+    goals = np.column_stack([starts[:, 0] + chord * np.cos(ang), starts[:, 1] + chord * np.sin(ang), starts[:, 2] + rng.uniform(-1.5, 1.5, n)])
+    curves = phfast.poses_batch(starts, goals)
+    obs = []
+    for k in range(60):
+        q = rng.uniform(0, 200, 2)
+        r = rng.uniform(2, 6)
+        if k % 3 == 0:
+            obs.append(Circle(tuple(q), r))
+        elif k % 3 == 1:
+            obs.append(Polygon([tuple(q + r * np.array([math.cos(a), math.sin(a)])) for a in np.linspace(0, 2 * np.pi, 8, endpoint=False) + k]))
+        else:
+            obs.append(Rectangle(tuple(q), r, 0.5 * r, float(k), 0.3))
+    d_full, i_full = phfast.min_clearance(curves, obs)
+    m = phfast.clearance_matrix(curves, obs)
+    assert np.array_equal(d_full, m.min(axis=1)) and np.array_equal(i_full, m.argmin(axis=1))
+    for cutoff in (0.0, 0.5, 2.0, 8.0):
+        d_cut, i_cut = phfast.min_clearance(curves, obs, cutoff=cutoff)
+        near = d_full <= cutoff
+        assert near.any() and (~near).any()
+        assert np.array_equal(d_cut[near], d_full[near]) and np.array_equal(i_cut[near], i_full[near])
+        assert np.all(d_cut[~near] > cutoff) and np.all(d_cut[~near] <= d_full[~near] + 1e-12)

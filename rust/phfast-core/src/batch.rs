@@ -4,9 +4,8 @@
 //! so results are bit-identical whatever the number of threads. Rayon is used
 //! only above [`PARALLEL_THRESHOLD`] elements, where it pays for itself.
 
-use crate::clearance::{self, Clearance};
+pub use crate::clearance_batch::{clearance_matrix, min_clearance, min_clearance_of, shape_boxes};
 use crate::error::{PhError, PhResult};
-use crate::geometry::{Aabb, Shape};
 use crate::hermite::{self, Pose, Select};
 use crate::quintic::PlanarPH;
 use crate::C;
@@ -227,104 +226,11 @@ pub fn sample_points(curves: &[PlanarPH], ts: &[f64], out: &mut [f64]) {
     });
 }
 
-/// Clearance of every curve from every obstacle, row-major `(N, K)`.
-/// With `cutoff`, pairs whose bounding boxes are farther apart than it are
-/// not computed exactly: their distance is reported as `+inf`.
-pub fn clearance_matrix(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Clearance> {
-    let k = shapes.len();
-    let boxes: Vec<Aabb> = shapes.iter().map(|s| s.aabb()).collect();
-    let far = Clearance { distance: f64::INFINITY, t: 0.0, point: C::new(f64::NAN, f64::NAN), intersects: false };
-    let mut out = vec![far; curves.len() * k];
-    fill_chunks(&mut out, k.max(1), |i, row| {
-        let cb = Aabb::of_points(&curves[i].control_points());
-        for j in 0..k {
-            if let Some(c) = cutoff {
-                if cb.distance(&boxes[j]) > c {
-                    row[j].point = curves[i].point(0.0);
-                    continue;
-                }
-            }
-            row[j] = clearance::clearance(&curves[i], &shapes[j]);
-        }
-    });
-    out
-}
-
-/// Per curve, the nearest obstacle and its clearance (`None` without
-/// obstacles): [`min_clearance_of`] for each curve.
-pub fn min_clearance(curves: &[PlanarPH], shapes: &[Shape], cutoff: Option<f64>) -> Vec<Option<(usize, Clearance)>> {
-    let boxes = shape_boxes(shapes);
-    map_indexed(curves.len(), |i| min_clearance_of(&curves[i], shapes, &boxes, cutoff))
-}
-
-/// The bounding boxes of `shapes`, as [`min_clearance_of`] takes them.
-pub fn shape_boxes(shapes: &[Shape]) -> Vec<Aabb> {
-    shapes.iter().map(|s| s.aabb()).collect()
-}
-
-/// The nearest obstacle to one curve and its clearance (`None` without
-/// obstacles); `boxes[j]` is `shapes[j].aabb()` (see [`shape_boxes`]).
-/// Obstacles are visited in order of their bounding-box distance and the
-/// search stops once that bound exceeds the best found.
-///
-/// With `cutoff`, distances above `cutoff` may be reported as lower bounds
-/// (box distances, or the distance between the convex hulls of the curve's
-/// control points and of the obstacle), which skips the root solves:
-/// feasibility tests against a safety distance only need `cutoff = d_safe`.
-pub fn min_clearance_of(
-    curve: &PlanarPH,
-    shapes: &[Shape],
-    boxes: &[Aabb],
-    cutoff: Option<f64>,
-) -> Option<(usize, Clearance)> {
-    debug_assert_eq!(shapes.len(), boxes.len());
-    let cb = Aabb::of_points(&curve.control_points());
-    let lbs: Vec<f64> = boxes.iter().map(|b| cb.distance(b)).collect();
-    // Only obstacles whose box is no farther than the exact clearance of
-    // the nearest box can hold the minimum: sort just those.
-    let nearest = (0..lbs.len()).min_by(|&a, &b| lbs[a].total_cmp(&lbs[b]).then(a.cmp(&b)));
-    let bound = match (nearest, cutoff) {
-        (Some(j), Some(c)) if lbs[j] > c => lbs[j],
-        (Some(j), Some(c)) => clearance::clearance_up_to(curve, &shapes[j], c).distance,
-        (Some(j), None) => clearance::clearance(curve, &shapes[j]).distance,
-        (None, _) => f64::INFINITY,
-    };
-    // The nearest box always (its lower bound may round above its exact
-    // clearance), and every box that could hold something nearer.
-    let mut order: Vec<(f64, usize)> =
-        lbs.iter().enumerate().filter(|(j, lb)| **lb <= bound || Some(*j) == nearest).map(|(j, lb)| (*lb, j)).collect();
-    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    if let (Some(c), Some(&(lb, j))) = (cutoff, order.first()) {
-        if lb > c {
-            let p = curve.point(0.0);
-            return Some((j, Clearance { distance: lb, t: 0.0, point: p, intersects: false }));
-        }
-    }
-    let mut best: Option<(usize, Clearance)> = None;
-    for (lb, j) in order {
-        if let Some((_, b)) = &best {
-            if lb > b.distance || b.intersects {
-                break;
-            }
-        }
-        let c = match cutoff {
-            Some(cut) => clearance::clearance_up_to(curve, &shapes[j], cut),
-            None => clearance::clearance(curve, &shapes[j]),
-        };
-        let better = match &best {
-            None => true,
-            Some((bj, b)) => c.distance < b.distance || (c.distance == b.distance && j < *bj),
-        };
-        if better {
-            best = Some((j, c));
-        }
-    }
-    best
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::clearance;
+    use crate::geometry::Shape;
 
     #[test]
     fn batch_equals_single_and_is_thread_count_independent() {

@@ -109,7 +109,7 @@ impl PolygonShape {
             Ok(b) => Arc::new(b),
             Err(_) => return invalid("polygon's coordinates are too degenerate to index (parry's BVH build failed)"),
         };
-        let hull = crate::clearance::convex_hull(&vertices);
+        let hull = crate::hull::convex_hull(&vertices);
         Ok(PolygonShape { vertices, hull, aabb, boundary })
     }
 

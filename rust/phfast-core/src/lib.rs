@@ -10,6 +10,9 @@
 
 pub mod batch;
 pub mod clearance;
+mod clearance_batch;
+mod clearance_polygon;
+mod clearance_polys;
 pub mod complex;
 pub mod curvature_rate;
 pub mod error;
@@ -19,6 +22,7 @@ pub mod g2_start;
 pub mod geometry;
 pub mod grid;
 pub mod hermite;
+pub mod hull;
 pub mod offset;
 pub mod path;
 pub mod poly;
