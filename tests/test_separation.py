@@ -558,3 +558,35 @@ def test_separation_matrix_broad_phase_cutoff():
     assert np.all(cut[off] > 10.0) and np.all(cut[off] <= full[off] + 1e-12)
     with pytest.raises(ValueError, match="cutoff"):
         phfast.separation_matrix(paths, speeds, cutoff=-1.0)
+
+
+def test_separation_matrix_space_time_broad_phase():
+    """Lanes that cross the same places at different times: their paths'
+    boxes overlap, but they never meet. With a cutoff, every pair within
+    it is certified bit for bit as without; the others (found close in
+    neither space nor time) get a lower bound above the cutoff, never above
+    their certified separation."""
+    import phfast
+
+    paths, speeds = [], []
+    for i in range(24):
+        y0, y1 = 4.0 * i, 90.0 - 3.5 * i
+        paths.append(phfast.PHPath.through_poses([(0.0, y0, 0.08 * (i - 12)), (120.0 + i, y1, -0.03 * i)]))
+        speeds.append(6.0 + 1.7 * (i % 5))
+    speeds = np.array(speeds)
+    cutoff = 5.0
+    full = phfast.separation_matrix(paths, speeds)
+    cut = phfast.separation_matrix(paths, speeds, cutoff=cutoff)
+    assert np.array_equal(cut, cut.T) and np.all(np.isinf(np.diag(cut)))
+    near = full <= cutoff
+    assert near.sum() >= 6
+    assert np.array_equal(cut[near], full[near])
+    off = ~near & np.isfinite(full)
+    assert np.all(cut[off] > cutoff) and np.all(cut[off] <= full[off])
+    # Pairs whose boxes are within the cutoff but were not searched (the
+    # old broad phase searched them all): the space-time boxes pruned them
+    # and they carry the smallest float above the cutoff.
+    pruned = cut == np.nextafter(cutoff, np.inf)
+    assert pruned.sum() >= 20 and np.all(full[pruned] > cutoff)
+    again = phfast.separation_matrix(paths, list(speeds), cutoff=cutoff)
+    assert np.array_equal(again, cut)

@@ -396,9 +396,13 @@ def separation_matrix(
 ) -> _F64:
     """(n, n) certified closest approach (m) of every pair flying at constant
     ``speeds`` (m/s) from the same start time, inf on the diagonal. With
-    ``cutoff`` (m), pairs whose control-point boxes are farther apart than it
-    get their box distance instead (a lower bound, > cutoff): a broad phase
-    for checks against a separation distance. With ``return_certified``,
+    ``cutoff`` (m), only pairs that may come within it at the same time get
+    the certified search (a sweep over space-time boxes finds them, without
+    visiting every pair); the others get a lower bound above the cutoff:
+    their control-point boxes' distance when that is above it, else the
+    smallest float above the cutoff. Pairs within the cutoff get exactly
+    the values computed without it: a broad phase for checks against a
+    separation distance. With ``return_certified``,
     also an (n, n) bool array, False where the search's node budget ran out
     (the distance is then the closest approach found, an upper bound)."""
 @overload

@@ -31,6 +31,7 @@ pub mod quintic;
 pub mod separation;
 pub mod spline;
 pub mod spline_solve;
+pub mod swarm_separation;
 
 pub use error::{PhError, PhResult};
 pub use grid::{pose_pair_grid_scores, GridScores};

@@ -250,6 +250,20 @@ pub fn path_distance(a: &Path, b: &Path, tol: f64, max_nodes: usize) -> PhResult
 /// Minimum distance between two vehicles over their common flight time
 /// `[0, min(remaining times)]`, within `tol` (m).
 pub fn timed_separation(a: Flight, b: Flight, tol: f64, max_evals: usize) -> PhResult<TimedSeparation> {
+    timed_separation_with(a, b, tol, max_evals, a.path.max_curvature().0, b.path.max_curvature().0)
+}
+
+/// [`timed_separation`] given each path's maximum curvature (1/m, as
+/// `Path::max_curvature().0`): a swarm computes it once per path, not per
+/// pair. The same arithmetic, so the same bits.
+pub fn timed_separation_with(
+    a: Flight,
+    b: Flight,
+    tol: f64,
+    max_evals: usize,
+    kappa_a: f64,
+    kappa_b: f64,
+) -> PhResult<TimedSeparation> {
     a.check("first vehicle")?;
     b.check("second vehicle")?;
     if !(tol.is_finite() && tol > 0.0) {
@@ -257,7 +271,7 @@ pub fn timed_separation(a: Flight, b: Flight, tol: f64, max_evals: usize) -> PhR
     }
     let horizon = a.remaining_time().min(b.remaining_time());
     let v = a.speed + b.speed;
-    let acc = a.speed * a.speed * a.path.max_curvature().0 + b.speed * b.speed * b.path.max_curvature().0;
+    let acc = a.speed * a.speed * kappa_a + b.speed * b.speed * kappa_b;
     // f = |pa - pb|^2 and |d/dtau (pa - pb)| at a time.
     let f = |tau: f64| {
         let (pa, va) = a.state(tau);

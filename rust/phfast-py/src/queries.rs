@@ -12,6 +12,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use phfast_core::offset::RationalOffset;
 use phfast_core::path::Path;
 use phfast_core::separation::{self, Flight, Trajectory};
+use phfast_core::swarm_separation::candidate_pairs as separation_pairs;
 use phfast_core::{batch, PlanarPH, C};
 use pyo3::prelude::*;
 
@@ -150,8 +151,11 @@ pub fn timed_separation(
 /// Pairwise minimum separations (m) of vehicles flying ``paths`` at
 /// ``speeds`` (m/s), all starting together: a symmetric ``(n, n)`` array with
 /// ``inf`` on the diagonal. Pairs run in parallel without the GIL. With
-/// ``cutoff`` (m), pairs whose control-point boxes are farther apart get that
-/// box distance (a lower bound above the cutoff), not a certified search.
+/// ``cutoff`` (m), only pairs that may come within it at the same time (a
+/// sweep over space-time boxes finds them, not a visit of every pair) get
+/// the certified search; the others get a lower bound above the cutoff:
+/// their control-point boxes' distance when that is above it, else the
+/// smallest float above the cutoff.
 /// With ``return_certified``, also an ``(n, n)`` bool array: False where the
 /// search's node budget ran out before ``tol`` was met (the distance is then
 /// the closest approach found, an upper bound).
@@ -184,36 +188,43 @@ pub fn separation_matrix<'py>(
     let n = ps.len();
     let scale = ps.iter().map(path_scale).fold(1.0, f64::max);
     let tol = tolerance(tol, scale, "tol")?;
-    // Broad phase: pairs whose control boxes are farther apart than the
-    // cutoff are never closer in space, let alone in time: their box
-    // distance is reported (a lower bound above the cutoff).
-    let boxes: Vec<_> = ps.iter().map(|p| p.control_box()).collect();
+    // Broad phase (with a cutoff): only pairs that may come within it at
+    // the same time get the certified search. The others get their control
+    // boxes' distance when that is above the cutoff (a lower bound), else
+    // the smallest float above it (their space-time boxes certify more).
     let mut m = crate::limits::zeros("paths", &[n, n])?;
     m.fill(f64::INFINITY);
     let mut certified = vec![true; if return_certified { n * n } else { 0 }];
-    let mut pairs: Vec<(usize, usize)> = Vec::new();
-    for i in 0..n {
-        for j in i + 1..n {
-            let lb = boxes[i].distance(&boxes[j]);
-            match cutoff {
-                Some(c) if lb > c => {
-                    m[i * n + j] = lb;
-                    m[j * n + i] = lb;
+    let pairs: Vec<(usize, usize)> = match cutoff {
+        None => (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect(),
+        Some(c) => {
+            let boxes: Vec<_> = ps.iter().map(|p| p.control_box()).collect();
+            let above = if c.is_finite() { f64::from_bits(c.to_bits() + 1) } else { c };
+            for i in 0..n {
+                for j in i + 1..n {
+                    let lb = boxes[i].distance(&boxes[j]);
+                    let bound = if lb > c { lb } else { above };
+                    m[i * n + j] = bound;
+                    m[j * n + i] = bound;
                 }
-                _ => pairs.push((i, j)),
             }
+            py.detach(|| guarded(|| separation_pairs(&ps, &v, c)))?
         }
-    }
+    };
+    // Each path's maximum curvature once (the timed bound needs it).
+    let kappa: Vec<f64> = py.detach(|| guarded(|| batch::map_indexed_with(n, 64, 8, |i| ps[i].max_curvature().0)))?;
     // In chunks of pairs without the GIL (each above the parallel threshold),
     // Ctrl-C checked between them.
     let res = crate::limits::interruptible(py, "paths", pairs.len(), 8192, |r| {
-        batch::collect_all(batch::map_indexed(r.len(), |k| {
+        batch::collect_all(batch::map_indexed_with(r.len(), 16, 4, |k| {
             let (i, j) = pairs[r.start + k];
-            separation::timed_separation(
+            separation::timed_separation_with(
                 Flight { path: &ps[i], s0: 0.0, speed: v[i] },
                 Flight { path: &ps[j], s0: 0.0, speed: v[j] },
                 tol,
                 MAX_NODES,
+                kappa[i],
+                kappa[j],
             )
         }))
     })?;
