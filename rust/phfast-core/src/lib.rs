@@ -10,6 +10,9 @@
 
 pub mod batch;
 pub mod clearance;
+mod clearance_batch;
+mod clearance_polygon;
+mod clearance_polys;
 pub mod complex;
 pub mod curvature_rate;
 pub mod error;
@@ -20,6 +23,7 @@ pub mod g2_start;
 pub mod geometry;
 pub mod grid;
 pub mod hermite;
+pub mod hull;
 pub mod kernel;
 pub mod offset;
 pub mod path;
@@ -31,6 +35,7 @@ pub mod select;
 pub mod separation;
 pub mod spline;
 pub mod spline_solve;
+pub mod swarm_separation;
 
 pub use error::{PhError, PhResult};
 pub use grid::{pose_pair_grid_scores, GridScores};
