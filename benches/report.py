@@ -98,6 +98,7 @@ def measure_phfast(quick: bool) -> dict[str, float]:
     out: dict[str, float] = {}
     S, G = random_pairs(sz["batch"], 1)
     out["batch"] = per_call(lambda: api.batch_metrics(S, G), ms, k, len(S))
+    out["batch_lazy"] = per_call(lambda: api.batch_metrics_lazy(S, G), ms, k, len(S))
     s1, g1 = random_pairs(sz["single"], 2)
     tup = [(tuple(a), tuple(b)) for a, b in zip(s1.tolist(), g1.tolist())]
     pos = list(zip(api.make_poses(s1), api.make_poses(g1)))

@@ -23,7 +23,13 @@ def version() -> str:
 
 def batch_metrics(starts: np.ndarray, goals: np.ndarray):
     """Batch item: N curves from (N, 3) pose arrays, their lengths (m) and
-    exact max |curvature| (1/m)."""
+    exact max |curvature| (1/m), by the fused kernel (one pass)."""
+    b = phfast.poses_batch(starts, goals, metrics=True)
+    return b.length, b.max_curvature
+
+
+def batch_metrics_lazy(starts: np.ndarray, goals: np.ndarray):
+    """The same work through the lazy getters (a pass per metric)."""
     b = phfast.poses_batch(starts, goals)
     return b.length, b.max_curvature
 

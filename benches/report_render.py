@@ -30,7 +30,8 @@ def build(meta: dict, sz: dict, ph: dict, pt: dict, notes: dict, sw: dict) -> di
     items["batch"] = dict(
         title=f"Batch: {n_b:,} random pose pairs -> PH quintics + lengths + exact max curvature",
         unit="curve", rate="M curves/s", scale=1e-6,
-        rows=_ph(ph, "batch", "phfast `poses_batch` + `.length` + `.max_curvature`", "PH quintic, length, exact max |kappa|")
+        rows=_ph(ph, "batch", "phfast `poses_batch(.., metrics=True)` (fused kernel)", "PH quintic, length, exact max |kappa|")
+        + _ph(ph, "batch_lazy", "phfast `poses_batch` + `.length` + `.max_curvature` (lazy getters)", "same")
         + [_row("numpy reference (`benches/numpy_reference.py`, first 20 000 pairs)", "same curves, length, exact max |kappa|",
                 pt["numpy_batch"]),
            _row("pyclothoids `ClothoidCurve.build_G1` loop (no batch API; one reused C++ object)",
