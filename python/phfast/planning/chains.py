@@ -54,8 +54,10 @@ def _chains_batch(a: Pose, b: Pose, wps: np.ndarray, kscale: np.ndarray) -> tupl
     second_goals = np.tile([b.x, b.y, b.heading], (m, 1))
     c1 = np.hypot(wps[:, 0] - a.x, wps[:, 1] - a.y)
     c2 = np.hypot(b.x - wps[:, 0], b.y - wps[:, 1])
-    first = _core.poses_batch(first_starts, wps, c1 * kscale[:, 0], c1 * kscale[:, 1])
-    second = _core.poses_batch(wps, second_goals, c2 * kscale[:, 2], c2 * kscale[:, 3])
+    # metrics=True: every chain's max curvature is read first (the fused
+    # kernel computes it with the curve, same bits as the getter).
+    first = _core.poses_batch(first_starts, wps, c1 * kscale[:, 0], c1 * kscale[:, 1], metrics=True)
+    second = _core.poses_batch(wps, second_goals, c2 * kscale[:, 2], c2 * kscale[:, 3], metrics=True)
     return first, second
 
 
