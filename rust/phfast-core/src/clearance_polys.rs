@@ -250,15 +250,34 @@ impl Search<'_> {
                 match newton_min(&self.g, u0, u1, guess) {
                     Some(t) => self.consider(t, best),
                     None => {
+                        // The sign change sits at (or rounds onto) an end:
+                        // the roots found, and the interior ends themselves.
                         for &t in poly::roots_in(&self.g, u0, u1).as_slice() {
                             self.consider(t, best);
                         }
+                        self.interior_ends(u0, u1, b, bound, best);
                     }
                 }
+            } else {
+                // A single maximum: the piece's least value is at an end,
+                // and an interior end (a halving point) is nobody else's:
+                // the neighbouring piece may be one that never offers it.
+                self.interior_ends(u0, u1, b, bound, best);
             }
-            return; // (a single maximum: the ends hold the minimum)
+            return;
         }
         self.halve(u0, u1, depth, b, best);
+    }
+
+    /// Offers the piece's ends that are not the curve's own (0 and 1 are the
+    /// caller's) and whose value may beat the best.
+    fn interior_ends(&self, u0: f64, u1: f64, b: &[f64; 11], bound: f64, best: &mut (f64, f64)) {
+        if u0 > 0.0 && b[0] <= bound {
+            self.consider(u0, best);
+        }
+        if u1 < 1.0 && b[10] <= bound {
+            self.consider(u1, best);
+        }
     }
 
     /// Both halves of the piece (at the depth limit: its middle as a candidate).

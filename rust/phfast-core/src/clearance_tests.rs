@@ -190,3 +190,42 @@ fn cutoff_bound_equals_the_full_bound_above_the_cutoff() {
         }
     }
 }
+
+#[test]
+fn point_minima_at_halving_points_are_found() {
+    // A loop whose squared distance to its own point at t = 1/2 has its zero
+    // exactly at the first halving point, with a single maximum in the right
+    // half: that piece's interior end was never offered (case c's example
+    // obstacle, centred on the curve, was reported clear by 1.65 m).
+    let c = PlanarPH::new(
+        C::new(0.0, 0.0),
+        [
+            C::new(2.7386127875258306, 1.5811388300841895),
+            C::new(1.889583462902083, 6.252602495527441),
+            C::new(2.7386127875258306, -1.5811388300841895),
+        ],
+    )
+    .unwrap();
+    let hit = clearance(&c, &Shape::circle(c.point(0.5), 1.6).unwrap());
+    assert!(hit.intersects, "{hit:?}");
+    // Random curves and points on or next to them at dyadic parameters (the
+    // halving points), against dense sampling.
+    let mut s: u64 = 17;
+    let mut rnd = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for i in 0..400 {
+        let w = [C::new(3.0 * rnd(), 3.0 * rnd()), C::new(6.0 * rnd(), 6.0 * rnd()), C::new(3.0 * rnd(), 3.0 * rnd())];
+        let Ok(c) = PlanarPH::new(C::new(rnd(), rnd()), w) else { continue };
+        let t = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875][i % 7];
+        let v = c.point(t) + C::new(rnd(), rnd()) * if i % 2 == 0 { 0.0 } else { 0.3 };
+        let cp = CurvePolys::new(&c);
+        let mut best = ((cp.cp[0] - v).norm(), 0.0);
+        cp.offer(1.0, v, &mut best);
+        cp.point_min(v, &mut best);
+        let dense = (0..=20_000).map(|k| (c.point(k as f64 / 20_000.0) - v).norm()).fold(f64::INFINITY, f64::min);
+        // (a minimum at distance 0 is located to rounding: 1e-9 m on curves of ~10 m)
+        assert!(best.0 <= dense + 1e-9, "curve {:?}, v {v}: {best:?} vs dense {dense}", c.w);
+    }
+}
