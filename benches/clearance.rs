@@ -9,9 +9,9 @@
 //!   three cases take different code paths (crossing: early exit on the
 //!   first boundary crossing; far: most polygon features pruned by bounds).
 //! - `clearance_batch/*`: `batch::clearance_matrix` of 100 000 curves x 10
-//!   obstacles and `batch::min_clearance` of 10 000 curves x 1 000 obstacles
-//!   (rayon above `batch::PARALLEL_THRESHOLD`; throughput is per
-//!   curve-obstacle pair).
+//!   obstacles and `batch::min_clearance` of 10 000 curves x 1 000 obstacles,
+//!   without and with a 2 m cutoff (rayon above a curves x obstacles work
+//!   estimate; throughput is per curve-obstacle pair).
 //! - `separation/timed_separation`: two vehicles on single-segment paths,
 //!   certified to 1e-9 of the scene size (the Python default).
 //!
@@ -156,6 +156,10 @@ fn bench_batch(c: &mut Criterion) {
     g.throughput(Throughput::Elements((n * k) as u64));
     g.bench_with_input(BenchmarkId::new("min_clearance_10000x1000", n * k), &n, |b, _| {
         b.iter(|| batch::min_clearance(black_box(&cs), black_box(&shapes), None))
+    });
+    // The feasibility form (cutoff = a 2 m safety distance): never slower.
+    g.bench_with_input(BenchmarkId::new("min_clearance_10000x1000_cutoff2", n * k), &n, |b, _| {
+        b.iter(|| batch::min_clearance(black_box(&cs), black_box(&shapes), Some(2.0)))
     });
     g.finish();
 }

@@ -80,9 +80,11 @@ fn windows(path: &Path, speed: f64, dt: f64, count: usize, grow: f64) -> Windows
                 })
                 .collect();
         }
+        let mut s_end = start; // arc length at the piece's start (t = 0 exactly)
         for (p, cp) in cur.iter().enumerate() {
-            let (t0, t1) = (p as f64 / pieces as f64, (p + 1) as f64 / pieces as f64);
-            let (s0, s1) = (start + seg.arc_length(t0) - pad, start + seg.arc_length(t1) + pad);
+            let s_next = start + seg.arc_length((p + 1) as f64 / pieces as f64);
+            let (s0, s1) = (s_end - pad, s_next + pad);
+            s_end = s_next;
             let b = Aabb::of_points(cp).inflated(grow);
             let k0 = ((s0 / step).floor().max(0.0) as usize).min(count - 1);
             let k1 = ((s1 / step).floor().max(0.0) as usize).min(count - 1);
