@@ -231,32 +231,38 @@ impl Search<'_> {
             return;
         }
         let (changes, first_neg) = derivative_signs(b);
-        if changes == 0 {
-            // Monotone: the least value is at an end; an interior end is a
-            // candidate only if the piece next to it missed it.
-            if first_neg && u1 < 1.0 && b[10] <= bound {
-                self.consider(u1, best);
-            } else if !first_neg && u0 > 0.0 && b[0] <= bound {
+        // A piece settled without Newton has its least value at an end; an
+        // interior end (a halving point) is a candidate when it may beat the
+        // best (a minimum exactly at a halving point lies at the ends of
+        // both halves, each monotone or rounding-noisy there).
+        let ends = |best: &mut (f64, f64)| {
+            if u0 > 0.0 && b[0] <= bound {
                 self.consider(u0, best);
             }
+            if u1 < 1.0 && b[10] <= bound {
+                self.consider(u1, best);
+            }
+        };
+        if changes == 0 || (changes == 1 && !first_neg) {
+            ends(best); // monotone, or a single maximum
             return;
         }
         if changes == 1 {
-            if first_neg {
-                // One root of D' in the piece, a minimum: Newton from the
-                // least coefficient's abscissa.
-                let k = (0..11).fold(0, |m, k| if b[k] < b[m] { k } else { m });
-                let guess = u0 + (u1 - u0) * k as f64 / 10.0;
-                match newton_min(&self.g, u0, u1, guess) {
-                    Some(t) => self.consider(t, best),
-                    None => {
-                        for &t in poly::roots_in(&self.g, u0, u1).as_slice() {
-                            self.consider(t, best);
-                        }
+            // One root of D' in the piece, a minimum: Newton from the least
+            // coefficient's abscissa (the general root finder when the ends'
+            // signs do not bracket it).
+            let k = (0..11).fold(0, |m, k| if b[k] < b[m] { k } else { m });
+            let guess = u0 + (u1 - u0) * k as f64 / 10.0;
+            match newton_min(&self.g, u0, u1, guess) {
+                Some(t) => self.consider(t, best),
+                None => {
+                    for &t in poly::roots_in(&self.g, u0, u1).as_slice() {
+                        self.consider(t, best);
                     }
+                    ends(best);
                 }
             }
-            return; // (a single maximum: the ends hold the minimum)
+            return;
         }
         self.halve(u0, u1, depth, b, best);
     }

@@ -190,3 +190,26 @@ fn cutoff_bound_equals_the_full_bound_above_the_cutoff() {
         }
     }
 }
+
+#[test]
+fn a_minimum_exactly_at_a_halving_point_is_found() {
+    // The circle's centre is the curve point at t = 1/2, where the search
+    // halves [0, 1]: both halves are settled at that end (found by
+    // phfast.plots.case_example("c"), whose obstacle sits on the path).
+    let c = crate::hermite::from_poses(
+        &crate::hermite::Pose::new(0.0, 0.0, std::f64::consts::FRAC_PI_3).unwrap(),
+        &crate::hermite::Pose::new(0.0, 10.0, 5.0 * std::f64::consts::FRAC_PI_3).unwrap(),
+        None,
+        None,
+        Select::Rotation,
+    )
+    .unwrap();
+    let centre = c.point(0.5);
+    let hit = clearance(&c, &Shape::circle(centre, 1.6).unwrap());
+    assert!(hit.intersects, "{hit:?}");
+    let near = clearance(&c, &Shape::circle(centre + c.normal(0.5) * 0.5, 0.25).unwrap());
+    assert!((near.distance - 0.25).abs() < 1e-12 && (near.t - 0.5).abs() < 1e-9, "{near:?}");
+    let mut best = ((c.point(0.0) - centre).norm(), 0.0);
+    CurvePolys::new(&c).point_min(centre, &mut best);
+    assert!(best.0 < 1e-12 && (best.1 - 0.5).abs() < 1e-9, "{best:?}");
+}
