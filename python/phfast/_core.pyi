@@ -224,6 +224,7 @@ def pose_pair_grid_scores(
     length_cap: _Real | None = None,
     cutoff: _Real | None = None,
     branches: npt.ArrayLike | None = None,
+    row_length_caps: npt.ArrayLike | None = None,
 ) -> tuple[_F64, _F64, _F64]:
     """Staged scores of the curves start -> goal with tangent magnitudes
     (k0[i], k1[i]) (m, 1-D arrays of N finite values > 0) on each Hermite
@@ -239,7 +240,8 @@ def pose_pair_grid_scores(
     length_cap; inf elsewhere and without obstacles. Caps (1/m, m): None or
     inf = no bound; caps and cutoff must be >= 0. ``branches`` (N,) of
     0..3: only that branch of each candidate is scored, the other rows of
-    its column are inf."""
+    its column are inf. ``row_length_caps`` (N,) (m, >= 0 or inf): candidate
+    i is capped at min(length_cap, row_length_caps[i])."""
 
 # --------------------------------------------------------------------------
 # Obstacles, paths, clearance and separation

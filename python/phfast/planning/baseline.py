@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import functools
 import math
+import threading
 from collections.abc import Sequence
 from typing import Any
 
@@ -69,8 +70,39 @@ class _Problem:
         self._s = np.array([start.x, start.y, start.heading])
         self._g = np.array([goal.x, goal.y, goal.heading])
 
+    def _scores(self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None, coarse: tuple[Any, ...] | None,
+                row_length_caps: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The core's ``(length, kappa, clearance)`` of the candidates.
+        ``coarse``: the grid's key when these are the coarse grid's
+        candidates: its lengths and curvatures do not depend on the
+        obstacles, so a problem without obstacles takes them from the last
+        problem with obstacles on the same poses and caps (the baseline,
+        then ``L_free`` of the same pair: a sweep's order), bit for bit."""
+        cap = self.kappa_max * (1 + KAPPA_RTOL) if self.kappa_max is not None else None
+        key = None if coarse is None else (self._s.tobytes(), self._g.tobytes(), cap, self.max_length, coarse)
+        if key is not None and not self.obstacles:
+            with _COARSE_LOCK:
+                known = _COARSE.get(key)
+            if known is not None:
+                return known[0], known[1], np.full(known[0].shape, np.inf)
+        length, kappa, clear = _core.pose_pair_grid_scores(
+            self.start, self.goal, k0, k1, self.obstacles, kappa_cap=cap,
+            length_cap=self.max_length if math.isfinite(self.max_length) else None,
+            cutoff=self.d_safe, branches=branches,  # exact below d_safe: all the verdict needs
+            row_length_caps=row_length_caps,
+        )
+        if key is not None and self.obstacles:
+            length.flags.writeable = kappa.flags.writeable = False
+            with _COARSE_LOCK:
+                _COARSE.pop(key, None)
+                _COARSE[key] = (length, kappa)
+                while len(_COARSE) > _COARSE_KEPT:
+                    _COARSE.pop(next(iter(_COARSE)))
+        return length, kappa, clear
+
     def evaluate(
-        self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None, violations: bool = True
+        self, k0: np.ndarray, k1: np.ndarray, branches: np.ndarray | None = None, violations: bool = True,
+        coarse: tuple[Any, ...] | None = None, row_length_caps: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray | None]:
         """Objective values and constraint violations, each ``(4, N)``
         (branch, candidate), for magnitudes in metres: the value is inf where
@@ -81,13 +113,12 @@ class _Problem:
         curvature, exact max curvature, then clearance); the energy is
         computed only where feasible. The verdict is :mod:`.verify`'s rule.
         ``branches``: score only that branch of each candidate;
-        ``violations=False`` skips them (None)."""
-        cap = self.kappa_max * (1 + KAPPA_RTOL) if self.kappa_max is not None else None
-        length, kappa, clear = _core.pose_pair_grid_scores(
-            self.start, self.goal, k0, k1, self.obstacles, kappa_cap=cap,
-            length_cap=self.max_length if math.isfinite(self.max_length) else None,
-            cutoff=self.d_safe, branches=branches,  # exact below d_safe: all the verdict needs
-        )
+        ``violations=False`` skips them (None); ``coarse``: see
+        :meth:`_scores`; ``row_length_caps`` (m, per candidate): a longer
+        candidate is infeasible, its curvature and clearance not computed
+        (only for ``violations=False``: its violation would be wrong)."""
+        assert row_length_caps is None or not violations
+        length, kappa, clear = self._scores(k0, k1, branches, coarse, row_length_caps)
         ok = (length <= self.max_length) & kappa_mask(kappa, self.kappa_max) & np.isfinite(kappa)
         if self.obstacles:
             ok &= clear_mask(clear, self.d_safe, self.chord)
@@ -115,6 +146,13 @@ class _Problem:
                 short = np.maximum(self.d_safe - clear, 0.0) / max(self.d_safe, 1e-9 * self.chord) + (clear <= 0.0)
                 viol = viol + np.where(known, short, 0.0)
         return np.where(ok, 0.0, np.maximum(viol, 1e-300))
+
+
+#: The last coarse grids' lengths and curvatures (see ``_Problem._scores``),
+#: oldest first: a few, one pair's worth per thread of a sweep.
+_COARSE: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
+_COARSE_KEPT = 4
+_COARSE_LOCK = threading.Lock()
 
 
 @functools.lru_cache(maxsize=64)
@@ -148,7 +186,11 @@ def _refine(problem: _Problem, starts: list[tuple[int, float, float, float]], ce
         m = len(offsets)
         cand = np.clip(np.concatenate([np.array([s[1], s[2]]) + s[4] * offsets for s in active]), lo, hi)
         branches = np.repeat([int(s[0]) for s in active], m)
-        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches, violations=False)[0]
+        # Shortest curve wanted: a candidate longer than its window's best
+        # cannot move it, so the core skips its curvature and clearance.
+        caps = np.repeat([s[3] for s in active], m) if problem.objective == "length" else None
+        values = problem.evaluate(np.exp(cand[:, 0]), np.exp(cand[:, 1]), branches, violations=False,
+                                  row_length_caps=caps)[0]
         for n, s in enumerate(active):
             part = values[int(s[0]), m * n : m * (n + 1)]
             j = int(np.argmin(part))
@@ -272,7 +314,7 @@ def _solve(problem: _Problem, k_range: tuple[float, float], grid: int, tol: floa
     chord = problem.chord
     f0, f1, cell = _grid(k_range, grid)
     k0, k1 = chord * f0, chord * f1
-    values, viol = problem.evaluate(k0, k1, violations=tol is not None)
+    values, viol = problem.evaluate(k0, k1, violations=tol is not None, coarse=(k_range, grid))
     if tol is None or viol is None:  # the best grid point
         b, j = np.unravel_index(int(np.argmin(values)), values.shape)
         v = float(values[b, j])

@@ -72,9 +72,38 @@ pub fn pose_pair_grid_scores(
     cutoff: Option<f64>,
     branches: Option<&[usize]>,
 ) -> PhResult<GridScores> {
+    pose_pair_grid_scores_capped(start, goal, k0, k1, shapes, kappa_cap, length_cap, cutoff, branches, None)
+}
+
+/// [`pose_pair_grid_scores`] with a length cap per row as well: row `i`'s
+/// curves are capped at `min(length_cap, row_length_caps[i])` (each `>= 0`
+/// or `+inf`, not NaN). A local search for the shortest curve passes its
+/// best length so far: a longer candidate cannot replace it, and skips
+/// the curvature and clearance stages.
+#[allow(clippy::too_many_arguments)]
+pub fn pose_pair_grid_scores_capped(
+    start: &Pose,
+    goal: &Pose,
+    k0: &[f64],
+    k1: &[f64],
+    shapes: &[Shape],
+    kappa_cap: f64,
+    length_cap: f64,
+    cutoff: Option<f64>,
+    branches: Option<&[usize]>,
+    row_length_caps: Option<&[f64]>,
+) -> PhResult<GridScores> {
     let n = k0.len();
     if k1.len() != n {
         return invalid(format!("k0 has {n} values but k1 has {}", k1.len()));
+    }
+    if let Some(rc) = row_length_caps {
+        if rc.len() != n {
+            return invalid(format!("row_length_caps has {} values but k0 has {n}", rc.len()));
+        }
+        if let Some((i, c)) = rc.iter().enumerate().find(|(_, c)| c.is_nan() || **c < 0.0) {
+            return invalid(format!("row {i}: row_length_caps must be >= 0 (or +inf), got {c}"));
+        }
     }
     if let Some(bs) = branches {
         if bs.len() != n {
@@ -96,6 +125,7 @@ pub fn pose_pair_grid_scores(
     // rows than the light batches.
     let rows = batch::collect_first_error(map_indexed_with(n, GRID_PARALLEL_THRESHOLD, 32, |i| {
         let curves = hermite::from_poses_all(start, goal, Some(k0[i]), Some(k1[i]))?;
+        let caps = row_length_caps.map_or(caps, |rc| Caps { length: caps.length.min(rc[i]), ..caps });
         let mut row = [[f64::INFINITY; 3]; 4];
         for (b, c) in curves.iter().enumerate() {
             if branches.is_none_or(|bs| bs[i] == b) {
@@ -336,6 +366,54 @@ mod tests {
         let e =
             format!("{}", pose_pair_grid_scores(&s, &g, &k0, &k1, &shapes, 0.4, 120.0, None, Some(&bad)).unwrap_err());
         assert!(e.contains("branches"), "{e}");
+    }
+
+    #[test]
+    fn row_length_caps_cap_each_row_as_the_scalar_cap_would() {
+        let s = Pose::new(14.0, 6.0, 1.0).unwrap();
+        let g = Pose::new(17.0, 40.0, 1.0).unwrap();
+        let (k0, k1) = log_grid(34.0, 7);
+        let shapes = scene();
+        let n = k0.len();
+        let caps: Vec<f64> = (0..n).map(|i| [40.0, 60.0, f64::INFINITY, 0.0, 35.0][i % 5]).collect();
+        let capped =
+            pose_pair_grid_scores_capped(&s, &g, &k0, &k1, &shapes, 0.4, 120.0, Some(2.0), None, Some(&caps)).unwrap();
+        let mut binding = 0;
+        for i in 0..n {
+            // Row i alone, with its cap as the scalar cap: the same bits.
+            let one = pose_pair_grid_scores(
+                &s,
+                &g,
+                &k0[i..=i],
+                &k1[i..=i],
+                &shapes,
+                0.4,
+                caps[i].min(120.0),
+                Some(2.0),
+                None,
+            )
+            .unwrap();
+            for b in 0..4 {
+                let j = b * n + i;
+                assert_eq!(capped.length[j].to_bits(), one.length[b].to_bits());
+                assert_eq!(capped.max_curvature[j].to_bits(), one.max_curvature[b].to_bits());
+                assert_eq!(capped.clearance[j].to_bits(), one.clearance[b].to_bits());
+                binding += usize::from(capped.length[j] > caps[i]);
+            }
+        }
+        assert!(binding > 0 && binding < 4 * n, "{binding}");
+        let err = |caps: &[f64]| {
+            format!(
+                "{}",
+                pose_pair_grid_scores_capped(&s, &g, &k0, &k1, &[], 1.0, 1.0, None, None, Some(caps)).unwrap_err()
+            )
+        };
+        assert!(err(&caps[1..]).contains("row_length_caps has"));
+        let mut bad = caps.clone();
+        bad[3] = f64::NAN;
+        assert!(err(&bad).starts_with("row 3:"));
+        bad[3] = -1.0;
+        assert!(err(&bad).starts_with("row 3:"));
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub mod spline;
 pub mod spline_solve;
 
 pub use error::{PhError, PhResult};
-pub use grid::{pose_pair_grid_scores, GridScores};
+pub use grid::{pose_pair_grid_scores, pose_pair_grid_scores_capped, GridScores};
 pub use hermite::{from_poses, from_poses_all, hermite_all, hermite_select, Pose, Select};
 pub use nalgebra::Complex;
 pub use quintic::PlanarPH;

@@ -55,9 +55,14 @@ fn branch_indices(obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
 /// kappa_cap`` and ``length <= length_cap``, else inf (inf without
 /// obstacles). Caps: None = no bound. ``branches``: an optional ``(N,)``
 /// array of branch indices 0..3: only that branch of each row is scored,
-/// the other three rows of that column are inf.
+/// the other three rows of that column are inf. ``row_length_caps``: an
+/// optional ``(N,)`` array of length caps (m, >= 0 or inf), row ``i``
+/// capped at ``min(length_cap, row_length_caps[i])``.
 #[pyfunction]
-#[pyo3(signature = (start, goal, k0, k1, obstacles, kappa_cap = None, length_cap = None, cutoff = None, branches = None))]
+#[pyo3(signature = (
+    start, goal, k0, k1, obstacles, kappa_cap = None, length_cap = None, cutoff = None, branches = None,
+    row_length_caps = None
+))]
 #[allow(clippy::too_many_arguments)]
 #[allow(clippy::type_complexity)]
 pub fn pose_pair_grid_scores<'py>(
@@ -71,6 +76,7 @@ pub fn pose_pair_grid_scores<'py>(
     length_cap: Option<&Bound<'py, PyAny>>,
     cutoff: Option<&Bound<'py, PyAny>>,
     branches: Option<&Bound<'py, PyAny>>,
+    row_length_caps: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
     let (s, g) = (convert::pose(start, "start")?, convert::pose(goal, "goal")?);
     let (k0, k1) = (magnitudes(k0, "k0")?, magnitudes(k1, "k1")?);
@@ -83,8 +89,16 @@ pub fn pose_pair_grid_scores<'py>(
         Some(b) if b.is_none() => None,
         Some(b) => Some(branch_indices(b)?),
     };
+    let row_caps = match row_length_caps {
+        None => None,
+        Some(c) if c.is_none() => None,
+        Some(c) => Some(magnitudes(c, "row_length_caps")?),
+    };
     let r = py.detach(|| {
-        core(|| grid::pose_pair_grid_scores(&s, &g, &k0, &k1, &ss, kappa_cap, length_cap, cutoff, branches.as_deref()))
+        core(|| {
+            let (bs, rc) = (branches.as_deref(), row_caps.as_deref());
+            grid::pose_pair_grid_scores_capped(&s, &g, &k0, &k1, &ss, kappa_cap, length_cap, cutoff, bs, rc)
+        })
     })?;
     let n = r.n;
     let shaped = |v: Vec<f64>| PyArray1::from_vec(py, v).reshape([4, n]);
