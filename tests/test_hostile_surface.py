@@ -392,6 +392,12 @@ CALLABLES: list[Entry] = [
     E("sensitivity", lambda sc=SCENE, q1_step=45.0, kappas=(0.2,), d_safes=(1.0,), workers=1:
       phfast.experiments.sensitivity(sc, q1_step, kappas, d_safes, workers=workers),
       sc="obj", q1_step="length", kappas="seq", d_safes="seq", workers="count", _expensive=True),
+    E("continuity_study", lambda sc=SCENE, start_deg=np.array([60.0]), goal_deg=np.array([60.0]), progress=None,
+      workers=1: phfast.experiments.continuity_study(sc, start_deg, goal_deg, progress, workers),
+      sc="obj", start_deg="array", goal_deg="array", progress="func", workers="count", _expensive=True),
+    E("swarm_study", lambda scenes=(SWARM_SC,), fly=False, dt=0.5, keep_lanes=False, progress=None, workers=1:
+      phfast.experiments.swarm_study(scenes, fly, dt, keep_lanes, progress, workers),
+      scenes="obj", fly="flag", dt="length", keep_lanes="flag", progress="func", workers="count", _expensive=True),
     E("run_methods", lambda sc=SCENE, methods={"d": {"method": "direct"}}: phfast.experiments.run_methods(sc, methods),
       _over={("methods", "None"): ACCEPT}, sc="obj", methods="obj", _expensive=True),
     E("method_table", lambda sc=SCENE, results={"d": (SCENE.plan("direct"), 0.1)}:
@@ -1034,7 +1040,7 @@ def test_every_public_callable_is_in_the_table() -> None:
     values = {  # result records and types without a constructor of their own to check
         "Clearance", "MovingClearance", "Separation", "TimedSeparation", "CaseInfo", "PlanResult", "SwarmPlan",
         "Timeline", "QuinticBatch", "RationalOffset", "InvalidInputError", "PhFastError", "Obstacle", "Method",
-        "Objective", "Rule", "VehiclePlan", "Event", "SweepResult", "paper_scenario", "placements",
+        "Objective", "Rule", "VehiclePlan", "Event", "SweepResult", "paper_scenario", "placements", "SwarmRun",
     }
     # Drawing helpers and figure functions that take a matplotlib Axes /
     # Figure and experiment results: validated (phfast.args and

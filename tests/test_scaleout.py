@@ -20,12 +20,11 @@ from phfast.experiments import (
     Scenario,
     SweepResult,
     continuity_study,
-    dask_executor,
     paper_scenario,
     swarm_study,
     sweep,
 )
-from phfast.experiments.cluster import DASK_HINT
+from phfast.experiments.cluster import DASK_HINT, dask_executor
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = str(ROOT / "examples" / "paper.toml")

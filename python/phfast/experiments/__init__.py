@@ -12,14 +12,13 @@
 * :mod:`.cluster` — where studies run: local processes or a Dask cluster.
 """
 
-from .cluster import dask_executor, process_pool
 from .continuity import continuity_study
 from .methods import CAP_RATIO, METHODS, PAPER_RULE, capped_ok, method_table, run_methods
 from .paper import run_paper
 from .scenes import PAPER_OBSTACLE, Scenario, paper_scenario, placements
 from .sensitivity import D_SAFES, KAPPAS, sensitivity
 from .sweeps import PAPER_BAND, PAPER_METHOD, SWEEP_METHODS, SweepResult, band_mask, sweep
-from .swarm_study import SwarmRun, study_summary, swarm_study
+from .swarm_study import SwarmRun, swarm_study
 from .tables import markdown_table, write_csv
 
 __all__ = [
@@ -38,16 +37,13 @@ __all__ = [
     "band_mask",
     "capped_ok",
     "continuity_study",
-    "dask_executor",
     "markdown_table",
     "method_table",
     "paper_scenario",
     "placements",
-    "process_pool",
     "run_methods",
     "run_paper",
     "sensitivity",
-    "study_summary",
     "swarm_study",
     "sweep",
     "write_csv",

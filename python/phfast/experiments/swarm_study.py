@@ -17,7 +17,7 @@ from .. import args as v
 from ..swarm import SwarmPlan, SwarmScenario, Timeline, plan_swarm, simulate
 from .cluster import check_where, task_map
 
-__all__ = ["SwarmRun", "swarm_study", "study_summary"]
+__all__ = ["SwarmRun", "swarm_study"]
 
 
 @dataclass(frozen=True)
@@ -114,13 +114,3 @@ def swarm_study(
                 progress(len(out), n)
     return out
 
-
-def study_summary(runs: Sequence[SwarmRun]) -> dict[str, Any]:
-    """The study's totals: scenes, feasible plans, flights flown and
-    flown feasibly."""
-    return {
-        "scenes": len(runs),
-        "plans feasible": sum(r.plan.feasible for r in runs),
-        "flown": sum(r.flight is not None for r in runs),
-        "flights feasible": sum(r.flown_feasibly for r in runs),
-    }
