@@ -104,7 +104,7 @@ def test_per_call_is_the_best_sample_per_unit(monkeypatch):
 
 
 def _fake_figures(t: float):
-    keys = ["batch", "single_pose", "single_tuple", "build_pose", "build_tuple", "sample_batch", "sample_single",
+    keys = ["batch", "batch_lazy", "single_pose", "single_tuple", "build_pose", "build_tuple", "sample_batch", "sample_single",
             "clear_circle", "clear_octagon", "separation_cutoff", "separation_all"]
     return {n: {k: t for k in keys} for n in (1, 2)}
 
