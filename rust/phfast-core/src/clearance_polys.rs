@@ -15,25 +15,9 @@
 //! `D'`, but most pieces are settled without a root solve.
 
 use crate::geometry::Aabb;
-use crate::poly;
+use crate::poly::{self, PASCAL};
 use crate::quintic::PlanarPH;
 use crate::C;
-
-/// Binomial coefficients C(n, k) for n <= 10.
-const BINOM: [[f64; 11]; 11] = {
-    let mut t = [[0.0f64; 11]; 11];
-    let mut n = 0;
-    while n <= 10 {
-        t[n][0] = 1.0;
-        let mut k = 1;
-        while k <= n {
-            t[n][k] = t[n - 1][k - 1] + if k < n { t[n - 1][k] } else { 0.0 };
-            k += 1;
-        }
-        n += 1;
-    }
-    t
-};
 
 /// `C(5, i) C(5, j) / C(10, i + j)`: the weights of a product of two
 /// degree-5 Bernstein polynomials in degree 10.
@@ -43,7 +27,7 @@ const PRODUCT: [[f64; 6]; 6] = {
     while i < 6 {
         let mut j = 0;
         while j < 6 {
-            t[i][j] = BINOM[5][i] * BINOM[5][j] / BINOM[10][i + j];
+            t[i][j] = PASCAL[5][i] * PASCAL[5][j] / PASCAL[10][i + j];
             j += 1;
         }
         i += 1;

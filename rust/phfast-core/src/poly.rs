@@ -173,7 +173,7 @@ pub fn power_to_bernstein(c: &[f64], n: usize) -> Vec<f64> {
 }
 
 /// Pascal's triangle up to MAX_DEGREE, built at compile time.
-const PASCAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
+pub(crate) const PASCAL: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
     let mut t = [[0.0f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
     let mut n = 0;
     while n <= MAX_DEGREE {
