@@ -14,7 +14,8 @@
 //! rad/s for small bank angles.
 
 use crate::poly;
-use crate::quintic::{certainly_regular, generator_crosses, least_speed_param, pow2_normaliser, Derived, PlanarPH};
+use crate::quintic::{generator_crosses, least_speed_param, pow2_normaliser, Derived, PlanarPH};
+use crate::turning::certainly_regular;
 use crate::C;
 
 /// `dkappa/ds` at many parameters of one curve: the power-of-two

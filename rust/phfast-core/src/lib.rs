@@ -36,6 +36,7 @@ pub mod separation;
 pub mod spline;
 pub mod spline_solve;
 pub mod swarm_separation;
+mod turning;
 
 pub use error::{PhError, PhResult};
 pub use grid::{pose_pair_grid_scores, pose_pair_grid_scores_capped, GridScores};

@@ -6,7 +6,8 @@
 //! moved around) and computed only where the ranking needs them.
 
 use crate::hermite::Select;
-use crate::quintic::{turning_fast, Derived, PlanarPH, TURNING_FAST_ERROR};
+use crate::quintic::{Derived, PlanarPH};
+use crate::turning::{turning_fast, TURNING_FAST_ERROR};
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
