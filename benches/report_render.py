@@ -132,7 +132,7 @@ def summary(ph: dict, pt: dict, sw: dict) -> list[dict]:
     out = []
     for name, target, value, bound, unit in rows:
         if value is None:
-            met = "not measured" if "sweep" in name else ("n/a" if bound is None else "peer not installed")
+            met = "not measured" if "sweep" in name else "peer not installed"
         elif bound is None:
             met = "n/a (comparison)"
         else:
