@@ -102,10 +102,10 @@ impl PlanarPH {
     }
 
     /// [`check_representable`](Self::check_representable), returning the
-    /// end point `r(1)` from the same products (to within rounding of
-    /// [`end_point`](Self::end_point): multiplied by 1/5 and 1/15 where
-    /// `control_points` divides, as the checks only compare with tolerances
-    /// and ten divisions per curve are a tenth of a Hermite solve).
+    /// end point `r(1)` from the same products, bitwise as
+    /// [`end_point`](Self::end_point) (the same divisions: a tolerance test
+    /// on an end computed otherwise could pass where the control points
+    /// miss the goal by the rounding of huge terms).
     pub(crate) fn representable_end(&self, what: impl std::fmt::Display) -> PhResult<C> {
         let [w0, _, w2] = self.w;
         self.representable_end_with([w0 * w0, w0 * w2, w2 * w2], what)
@@ -117,9 +117,7 @@ impl PlanarPH {
     #[inline]
     pub(crate) fn representable_end_with(&self, [w00, w02, w22]: [C; 3], what: impl std::fmt::Display) -> PhResult<C> {
         let [w0, w1, w2] = self.w;
-        const FIFTH: f64 = 0.2;
-        const FIFTEENTH: f64 = 1.0 / 15.0;
-        let rel = [w00 * FIFTH, w0 * w1 * FIFTH, (w1 * w1 * 2.0 + w02) * FIFTEENTH, w1 * w2 * FIFTH, w22 * FIFTH];
+        let rel = [w00 / 5.0, w0 * w1 / 5.0, (w1 * w1 * 2.0 + w02) / 15.0, w1 * w2 / 5.0, w22 / 5.0];
         let mut offset = C::new(0.0, 0.0);
         let mut extent: f64 = 0.0;
         let mut point = self.p0;
@@ -716,6 +714,28 @@ mod tests {
 
     fn sample() -> PlanarPH {
         PlanarPH::new(C::new(0.3, -0.2), [C::new(1.0, 0.5), C::new(0.2, 1.3), C::new(-0.7, 0.9)]).unwrap()
+    }
+
+    #[test]
+    fn the_validated_end_is_the_control_points_end_to_the_bit() {
+        // The Hermite solve refuses a curve whose end misses the goal: the end
+        // it tests must be the end the control points have (a fuzz input had
+        // terms of 6e52 m cancelling to a 31 m chord; an end computed with
+        // other rounding passed while the control points missed by 3e36 m).
+        let mut s: u64 = 5;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for i in 0..20_000 {
+            let big = 10f64.powi((i % 50) as i32);
+            let w = [C::new(rnd(), rnd()), C::new(rnd() * big, rnd() * big), C::new(rnd(), rnd() * big)];
+            let c = PlanarPH { p0: C::new(rnd() * 30.0, rnd() * 1e-160), w };
+            if let Ok(end) = c.representable_end("w") {
+                let cp = c.control_points()[5];
+                assert_eq!((end.re.to_bits(), end.im.to_bits()), (cp.re.to_bits(), cp.im.to_bits()), "{w:?}");
+            }
+        }
     }
 
     #[test]
