@@ -119,6 +119,12 @@ impl PyPose3 {
     }
 }
 
+/// Indices of the cached metrics (see `PySpatialQuintic::metric`).
+const MAX_CURVATURE: usize = 0;
+const MAX_TORSION: usize = 1;
+const MAX_CLIMB: usize = 2;
+const ENERGY: usize = 3;
+
 /// The pose of a curve at parameter `t`: its point and tangent direction.
 pub fn pose_at(c: &SpatialPH, t: f64) -> PyPose3 {
     let p = c.point(t);
@@ -143,12 +149,12 @@ pub struct PySpatialQuintic {
     /// The free angles `(phi0, phi2)` (rad) when built by interpolation.
     pub angles: Option<(f64, f64)>,
     shape: OnceLock<Shape>,
-    cache: OnceLock<[(f64, f64); 4]>,
+    cache: [OnceLock<f64>; 4],
 }
 
 impl PySpatialQuintic {
     pub fn wrap(curve: SpatialPH, angles: Option<(f64, f64)>) -> Self {
-        PySpatialQuintic { curve, angles, shape: OnceLock::new(), cache: OnceLock::new() }
+        PySpatialQuintic { curve, angles, shape: OnceLock::new(), cache: Default::default() }
     }
     fn shape(&self) -> PyResult<&Shape> {
         if let Some(s) = self.shape.get() {
@@ -157,21 +163,21 @@ impl PySpatialQuintic {
         let s = guarded(|| Shape::new(&self.curve))?;
         Ok(self.shape.get_or_init(|| s))
     }
-    /// (max kappa, max tau, max gamma, energy) with their parameters / error.
-    fn metrics(&self) -> PyResult<&[(f64, f64); 4]> {
-        if let Some(m) = self.cache.get() {
-            return Ok(m);
+    /// Metric `k` of [`METRICS`], computed on first use and cached: each
+    /// one alone, so asking for the curvature does not pay for the energy's
+    /// quadrature.
+    fn metric(&self, k: usize) -> PyResult<f64> {
+        if let Some(v) = self.cache[k].get() {
+            return Ok(*v);
         }
         let s = self.shape()?;
-        let m = guarded(|| {
-            [
-                s.max_curvature(),
-                s.max_torsion(),
-                s.max_climb_angle(),
-                s.bending_energy_with_error(phfast_core::spatial::metrics::ENERGY_REL_TOL),
-            ]
+        let v = guarded(|| match k {
+            MAX_CURVATURE => s.max_curvature().0,
+            MAX_TORSION => s.max_torsion().0,
+            MAX_CLIMB => s.max_climb_angle().0,
+            _ => s.bending_energy_with_error(phfast_core::spatial::metrics::ENERGY_REL_TOL).0,
         })?;
-        Ok(self.cache.get_or_init(|| m))
+        Ok(*self.cache[k].get_or_init(|| v))
     }
     fn map_t<'py>(&self, t: &Bound<'py, PyAny>, f: impl Fn(&Shape, f64) -> f64) -> PyResult<Bound<'py, PyAny>> {
         let (ts, shape) = args::params(t, 1)?;
@@ -313,22 +319,22 @@ impl PySpatialQuintic {
     /// Exact max |curvature| (1/m).
     #[getter]
     fn max_curvature(&self) -> PyResult<f64> {
-        Ok(self.metrics()?[0].0)
+        self.metric(MAX_CURVATURE)
     }
     /// Exact max |torsion| (1/m).
     #[getter]
     fn max_torsion(&self) -> PyResult<f64> {
-        Ok(self.metrics()?[1].0)
+        self.metric(MAX_TORSION)
     }
     /// Exact max |climb angle| (rad).
     #[getter]
     fn max_climb_angle(&self) -> PyResult<f64> {
-        Ok(self.metrics()?[2].0)
+        self.metric(MAX_CLIMB)
     }
     /// Bending energy ``integral kappa^2 ds`` (1/m).
     #[getter]
     fn bending_energy(&self) -> PyResult<f64> {
-        Ok(self.metrics()?[3].0)
+        self.metric(ENERGY)
     }
     /// True when ``|climb angle| <= gamma_max`` (rad) on the whole curve:
     /// the exact polynomial check ``z'^2 - sin^2(gamma_max) |r'|^2 <= 0``.
