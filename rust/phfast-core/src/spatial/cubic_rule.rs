@@ -73,43 +73,84 @@ fn planar_angles(p0: V3, p5: V3, d0: V3, d1: V3, (q0, q2): (Quat, Quat)) -> Opti
     Some((phi0, phi2))
 }
 
-/// `4 |A0 - 2 A1 + A2|^2` minimised over `chi` for `A2 = q2 e^{i delta}`
-/// (given by `(cos, sin)` of `delta`), and `S`, `c` there.
-fn measure(q0: Quat, q2: Quat, c0: V3, (cd, sd): (f64, f64)) -> (f64, Quat, V3) {
-    let a2 = q2 * Quat::new(cd, sd, 0.0, 0.0);
-    let s = q0 + a2;
-    let c = add3(c0, scale3(vec_i(q0, a2), 10.0));
-    let s2 = s.norm_sqr();
-    let nc = norm3(c);
-    let proj = (0.5 * (nc * s2 + dot3(vec_i(s, s), c))).max(0.0).sqrt();
-    (25.0 * s2 + nc - 10.0 * proj, s, c)
+/// `4 |A0 - 2 A1 + A2|^2` minimised over `chi` for `A2 = q2 e^{i delta}`,
+/// as a function of `(cos delta, sin delta)`. Every term but the two norms
+/// is affine in `(cos, sin)`: `A2 = cos q2 + sin q2 i`, `vec(u i v*)` is
+/// bilinear and `vec(A2 i A2*) = vec(q2 i q2*)`, so `S = q0 + A2`, `|S|^2`,
+/// `c` and `vec(S i S*) = vec(q0 i q0*) + vec(q2 i q2*) + 2 vec(q0 i A2*)`
+/// are evaluated from their coefficients, built once per pose pair.
+struct Measure {
+    q0: Quat,
+    q2: Quat,
+    c0: V3,
+    /// `vec(q0 i q2*)` and `vec(q0 i (q2 i)*)`: `vec(q0 i A2*)` = `cos u + sin v`.
+    u: V3,
+    v: V3,
+    /// `|S|^2 = s0 + cos su + sin sv`.
+    s0: f64,
+    su: f64,
+    sv: f64,
+    /// `vec(q0 i q0*) + vec(q2 i q2*)`.
+    e: V3,
+}
+
+impl Measure {
+    fn new(q0: Quat, q2: Quat, c0: V3) -> Measure {
+        let q2i = q2 * Quat::new(0.0, 1.0, 0.0, 0.0);
+        Measure {
+            q0,
+            q2,
+            c0,
+            u: vec_i(q0, q2),
+            v: vec_i(q0, q2i),
+            s0: q0.norm_sqr() + q2.norm_sqr(),
+            su: 2.0 * q0.dot(q2),
+            sv: 2.0 * q0.dot(q2i),
+            e: add3(vec_i(q0, q0), vec_i(q2, q2)),
+        }
+    }
+    /// The measure at `(cos delta, sin delta)`.
+    fn value(&self, (cd, sd): (f64, f64)) -> f64 {
+        let w = add3(scale3(self.u, cd), scale3(self.v, sd));
+        let c = add3(self.c0, scale3(w, 10.0));
+        let s2 = self.s0 + cd * self.su + sd * self.sv;
+        let vs = add3(self.e, scale3(w, 2.0));
+        let nc = norm3(c);
+        let proj = (0.5 * (nc * s2 + dot3(vs, c))).max(0.0).sqrt();
+        25.0 * s2 + nc - 10.0 * proj
+    }
+    /// `S` and `c` at `(cos delta, sin delta)`, from the quaternions.
+    fn s_and_c(&self, (cd, sd): (f64, f64)) -> (Quat, V3) {
+        let a2 = self.q2 * Quat::new(cd, sd, 0.0, 0.0);
+        (self.q0 + a2, add3(self.c0, scale3(vec_i(self.q0, a2), 10.0)))
+    }
 }
 
 /// The general rule (see the module notes).
 fn closest_to_cubic(p0: V3, p5: V3, d0: V3, d1: V3, (q0, q2): (Quat, Quat)) -> (f64, f64) {
-    let c0 = c_fixed(p0, p5, d0, d1);
+    let m = Measure::new(q0, q2, c_fixed(p0, p5, d0, d1));
     let h = TAU / GRID as f64;
     let mut vals = [0.0f64; GRID];
     let mut best = 0;
     for k in 0..GRID {
-        vals[k] = measure(q0, q2, c0, GRID_COS_SIN[k]).0;
+        vals[k] = m.value(GRID_COS_SIN[k]);
         if vals[k] < vals[best] {
             best = k;
         }
     }
     let (fm, f0, fp) = (vals[(best + GRID - 1) % GRID], vals[best], vals[(best + 1) % GRID]);
     let mut delta = h * best as f64;
-    let (m, mut s, mut c) = measure(q0, q2, c0, GRID_COS_SIN[best]);
+    let mut cs = GRID_COS_SIN[best];
     let curv = fm - 2.0 * f0 + fp;
     if curv > 0.0 {
         let step = (0.5 * h * (fm - fp) / curv).clamp(-h, h);
         let d = delta + step;
         let (sin, cos) = d.sin_cos();
-        let (m1, s1, c1) = measure(q0, q2, c0, (cos, sin));
-        if m1 < m {
-            (delta, s, c) = (d, s1, c1);
+        if m.value((cos, sin)) < f0 {
+            (delta, cs) = (d, (cos, sin));
         }
     }
+    let (s, c) = m.s_and_c(cs);
     // chi = atan2(w_1, w_0) with w = Q(c)* S; phi0 = -chi, phi2 = delta - chi.
     let w = super::hermite3::section(c).conj() * s;
     let chi = w.x.atan2(w.w);
@@ -158,7 +199,13 @@ mod tests {
         let (q0, q2) = (super::super::hermite3::section(d0), super::super::hermite3::section(d1));
         let c0 = c_fixed(p0, p5, d0, d1);
         for delta in [0.0, 0.9, 2.4, 4.0] {
-            let (m, s, c) = measure(q0, q2, c0, (f64::cos(delta), f64::sin(delta)));
+            let cs = (f64::cos(delta), f64::sin(delta));
+            let meas = Measure::new(q0, q2, c0);
+            let (m, (s, c)) = (meas.value(cs), meas.s_and_c(cs));
+            // The affine form against the direct one: |5 S - alpha|^2 minimised over chi.
+            let (s2, nc) = (s.norm_sqr(), norm3(c));
+            let direct = 25.0 * s2 + nc - 10.0 * (0.5 * (nc * s2 + dot3(vec_i(s, s), c))).max(0.0).sqrt();
+            assert!((m - direct).abs() <= 1e-12 * (25.0 * s2 + nc), "{m} vs {direct}");
             let qc = super::super::hermite3::section(c);
             let brute = (0..3600)
                 .map(|k| {

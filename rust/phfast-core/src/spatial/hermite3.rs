@@ -95,8 +95,35 @@ pub enum Angles {
     Fixed(f64, f64),
 }
 
-/// The section `Q(d)` (see the module notes); `Q(0) = 0`.
+/// The section `Q(d)` (see the module notes); `Q(0) = 0`. The half angles
+/// come from the direction cosines by the half-angle formulas (no
+/// trigonometric call), each taken from the well-conditioned branch; a
+/// vertical `d` (where `psi` is defined by `atan2`'s signed-zero rules) or
+/// squares beyond the normal range go through [`section_trig`], which
+/// agrees to a few ulps (tested).
 pub fn section(d: V3) -> Quat {
+    let r2 = d[0] * d[0] + d[1] * d[1];
+    let n2 = r2 + d[2] * d[2];
+    if !(r2 > 1e-290 && n2 < 1e290) {
+        return section_trig(d);
+    }
+    let (n, r) = (n2.sqrt(), r2.sqrt());
+    // psi = atan2(d_y, d_x) in [-pi, pi]: cos(psi/2) >= 0, sin(psi/2) has the sign of d_y.
+    let (c1, s1) = if d[0] >= 0.0 {
+        let c = ((r + d[0]) / (2.0 * r)).sqrt();
+        (c, d[1] / (2.0 * r * c))
+    } else {
+        let s = ((r - d[0]) / (2.0 * r)).sqrt().copysign(d[1]);
+        (d[1] / (2.0 * r * s), s)
+    };
+    // theta = atan2(d_z, r) in (-pi/2, pi/2): cos(theta/2) >= 1/sqrt(2).
+    let c2 = ((n + r) / (2.0 * n)).sqrt();
+    let s2 = d[2] / (2.0 * n * c2);
+    Quat::new(c1 * c2, s1 * s2, -c1 * s2, s1 * c2).scale(n.sqrt())
+}
+
+/// [`section`] by `atan2` and `sin_cos` of the half angles.
+pub fn section_trig(d: V3) -> Quat {
     let n = norm3(d);
     if n == 0.0 {
         return Quat::default();

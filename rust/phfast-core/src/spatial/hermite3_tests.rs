@@ -118,3 +118,34 @@ fn hostile_input_names_the_argument() {
         .contains("angles"));
     assert!(msg(from_poses3(&ok, &far, Some(1e9), Some(1e9), Angles::Equal)).contains("too large"));
 }
+
+#[test]
+fn the_trig_free_section_agrees_with_atan2_and_solves_a_i_a_star() {
+    let mut r = lcg(11);
+    let mut worst = 0.0f64;
+    for i in 0..20_000 {
+        let s = 10f64.powi((i % 41) as i32 - 20);
+        // Every octant, and directions close to the branch cuts (d_y -> 0 with d_x < 0, near-vertical).
+        let mut d = [r() * s, r() * s, r() * s];
+        match i % 7 {
+            0 => d[1] = d[1] * 1e-17,
+            1 => d[1] = -(d[1].abs()) * 1e-12,
+            2 => (d[0], d[1]) = (d[0] * 1e-9, d[1] * 1e-9),
+            3 => d[1] = 0.0,
+            4 => (d[0], d[1]) = (-d[0].abs(), -0.0),
+            _ => {}
+        }
+        let (q, qt) = (section(d), section_trig(d));
+        let n = norm3(d).sqrt();
+        let diff = [q.w - qt.w, q.x - qt.x, q.y - qt.y, q.z - qt.z].iter().fold(0.0f64, |m, v| m.max(v.abs())) / n;
+        worst = worst.max(diff);
+        assert!(diff <= 8.0 * f64::EPSILON, "{d:?}: {q:?} vs {qt:?}");
+        let back = q.sandwich(0);
+        assert!(close(back, d, 8.0 * f64::EPSILON * norm3(d)), "{d:?} -> {back:?}");
+    }
+    assert!(worst > 0.0, "the two sections were never compared on rounding-sensitive data");
+    // The fallbacks: vertical, zero, beyond the normal range of the squares.
+    for d in [[0.0, 0.0, 2.0], [-0.0, 0.0, -3.0], [0.0, 0.0, 0.0], [1e-160, 2e-160, 0.0], [1e150, -1e150, 3e150]] {
+        assert_eq!(section(d), section_trig(d), "{d:?}");
+    }
+}
