@@ -4,9 +4,10 @@
 //! - `|r' x r''| = 2 sigma |g_perp|`, so `kappa = 2 |g_perp| / sigma^2` (1/m)
 //!   and, with `R = |g_perp|^2` (quartic), the critical points of kappa
 //!   are the roots of `R' sigma - 4 R sigma'` (degree 7);
-//! - `tau = N / (4 sigma^2 R)` (1/m) with `N = (r' x r'') . r'''` (degree 8),
-//!   critical points the roots of `N' sigma R - N (2 sigma' R + sigma R')`
-//!   (degree 15, [`super::roots::roots_unit`]);
+//! - `tau = N / (4 sigma^2 R)` (1/m) with `N = (r' x r'') . r'''` (degree 6:
+//!   the triple product of a degree-n polynomial curve has degree `3n - 9`,
+//!   the products' higher terms cancel and are dropped), critical points the
+//!   roots of `N' sigma R - N (2 sigma' R + sigma R')` (degree 13);
 //! - bending energy `integral kappa^2 ds = integral 4 R / sigma^3 dt`
 //!   (adaptive Gauss-Kronrod, relative 1e-13);
 //! - climb angle `gamma = asin(z' / sigma)`: critical points of `z'/sigma`
@@ -50,24 +51,23 @@ fn padd(a: &[f64], b: &[f64]) -> Vec<f64> {
     r
 }
 
-/// `a b` into a fixed array (`M >= a.len() + b.len() - 1`).
-fn mul_into<const M: usize>(a: &[f64], b: &[f64]) -> [f64; M] {
+/// `a b` into a fixed array (`M >= A + B - 1`); the sizes are constants
+/// so the products unroll.
+fn mul_into<const A: usize, const B: usize, const M: usize>(a: &[f64; A], b: &[f64; B]) -> [f64; M] {
+    const { assert!(M + 1 >= A + B) };
     let mut r = [0.0; M];
-    for (i, &x) in a.iter().enumerate() {
-        for (j, &y) in b.iter().enumerate() {
-            r[i + j] += x * y;
+    for i in 0..A {
+        for j in 0..B {
+            r[i + j] += a[i] * b[j];
         }
     }
     r
 }
 
-/// The derivative of a fixed array (its top slot 0).
-fn der<const M: usize>(a: &[f64; M]) -> [f64; M] {
-    let mut r = [0.0; M];
-    for k in 1..M {
-        r[k - 1] = a[k] * k as f64;
-    }
-    r
+/// The derivative of a fixed array, one coefficient shorter (`D + 1 = A`).
+fn derivative<const A: usize, const D: usize>(a: &[f64; A]) -> [f64; D] {
+    const { assert!(D + 1 == A) };
+    std::array::from_fn(|k| a[k + 1] * (k + 1) as f64)
 }
 
 fn pscale(a: &[f64], s: f64) -> Vec<f64> {
@@ -109,8 +109,8 @@ pub struct Shape {
     pub g: [[f64; 3]; 3],
     /// `R = g_y^2 + g_z^2` (degree 4).
     pub r: [f64; 5],
-    /// `N = (r' x r'') . r'''` (degree <= 9, the top term cancels).
-    pub n: [f64; 10],
+    /// `N = (r' x r'') . r'''` (degree 6; see the module notes).
+    pub n: [f64; 7],
     /// The hodograph by component (degree 4 each).
     pub h: [[f64; 5]; 3],
     /// Whether the speed has no zero on [0, 1] ([`Shape::is_regular`]).
@@ -130,15 +130,16 @@ impl Shape {
         let r = std::array::from_fn(|k| ry[k] + rz[k]);
         let hv = norm.hodograph();
         let h = [0, 1, 2].map(|i| [hv[0][i], hv[1][i], hv[2][i], hv[3][i], hv[4][i]]);
-        let d2 = h.map(|x| der(&x));
-        let d3 = d2.map(|x| der(&x));
-        let mut n = [0.0f64; 10];
+        let d2: [[f64; 4]; 3] = h.map(|x| derivative(&x));
+        let d3: [[f64; 3]; 3] = d2.map(|x| derivative(&x));
+        let mut n = [0.0f64; 7];
         for (i, j, l) in [(1, 2, 0), (2, 0, 1), (0, 1, 2)] {
             // (r' x r'')_l = r'_i r''_j - r'_j r''_i (degree 7), times r'''_l.
-            let (a, b): ([f64; 8], [f64; 8]) = (mul_into(&h[i], &d2[j][..4]), mul_into(&h[j], &d2[i][..4]));
+            let (a, b): ([f64; 8], [f64; 8]) = (mul_into(&h[i], &d2[j]), mul_into(&h[j], &d2[i]));
             let x: [f64; 8] = std::array::from_fn(|k| a[k] - b[k]);
-            let y: [f64; 10] = mul_into(&x, &d3[l][..3]);
-            for k in 0..10 {
+            let y: [f64; 10] = mul_into(&x, &d3[l]);
+            // Degrees 7 to 9 cancel in the sum (rounding noise): dropped.
+            for k in 0..7 {
                 n[k] += y[k];
             }
         }
@@ -221,8 +222,8 @@ impl Shape {
         }
         // kappa^2 = 4 k^4 R / sigma^4: kappa' has the sign of
         // m = R' sigma - 4 R sigma' (degree 7); its maxima are where m falls.
-        let (dr, ds) = (der(&self.r), der(&self.sigma));
-        let (a, b): ([f64; 8], [f64; 8]) = (mul_into(&dr[..4], &self.sigma), mul_into(&self.r, &ds[..4]));
+        let (dr, ds): ([f64; 4], [f64; 4]) = (derivative(&self.r), derivative(&self.sigma));
+        let (a, b): ([f64; 8], [f64; 8]) = (mul_into(&dr, &self.sigma), mul_into(&self.r, &ds));
         let m: [f64; 8] = std::array::from_fn(|k| a[k] - 4.0 * b[k]);
         let mut best = (self.curvature(0.0), 0.0);
         let end = self.curvature(1.0);
@@ -230,7 +231,7 @@ impl Shape {
             best = (end, 1.0);
         }
         let mut accept = |t: f64, _: i8| Some(self.curvature(t));
-        max_by_critical_points(&m, |dir| dir <= 0, &mut accept, &mut best);
+        max_by_critical_points(&m, |dir, _, _| dir <= 0, &mut accept, &mut best);
         best
     }
 
@@ -259,27 +260,22 @@ impl Shape {
             r.iter().sum::<f64>(),
         ];
         if rb.iter().any(|&v| !(v > 1e-20 * rscale)) {
-            let mut rmin = (eval(r, 0.0).min(eval(r, 1.0)), 0.0);
-            for t in roots_unit(&pder(r)) {
-                let v = eval(r, t);
-                if v < rmin.0 {
-                    rmin = (v, t);
-                }
-            }
+            let rmin = least_quartic(r);
             if rmin.0 <= 1e-24 * rscale {
                 return (f64::INFINITY, rmin.1);
             }
         }
         // tau = k^2 N / (4 sigma^2 R): tau' has the sign of
-        // m = N' sigma R - N (2 sigma' R + sigma R') (degree 15); the maxima
+        // m = N' sigma R - N (2 sigma' R + sigma R') (degree 13); the maxima
         // of |tau| are where m falls with N > 0 or rises with N < 0.
-        let (dn, ds, dr) = (der(&self.n), der(&self.sigma), der(r));
+        let (dn, ds, dr): ([f64; 6], [f64; 4], [f64; 4]) =
+            (derivative(&self.n), derivative(&self.sigma), derivative(r));
         let sr: [f64; 9] = mul_into(&self.sigma, r);
-        let lhs: [f64; 17] = mul_into(&dn[..9], &sr);
-        let (x, y): ([f64; 8], [f64; 8]) = (mul_into(&ds[..4], r), mul_into(&self.sigma, &dr[..4]));
+        let lhs: [f64; 14] = mul_into(&dn, &sr);
+        let (x, y): ([f64; 8], [f64; 8]) = (mul_into(&ds, r), mul_into(&self.sigma, &dr));
         let inner: [f64; 8] = std::array::from_fn(|k| 2.0 * x[k] + y[k]);
-        let rhs: [f64; 17] = mul_into(&self.n, &inner);
-        let m: [f64; 17] = std::array::from_fn(|k| lhs[k] - rhs[k]);
+        let rhs: [f64; 14] = mul_into(&self.n, &inner);
+        let m: [f64; 14] = std::array::from_fn(|k| lhs[k] - rhs[k]);
         let mut best = (self.torsion(0.0).abs(), 0.0);
         let end = self.torsion(1.0).abs();
         if end > best.0 {
@@ -293,7 +289,14 @@ impl Shape {
                 None
             }
         };
-        max_by_critical_points(&m, |_| true, &mut accept, &mut best);
+        // A sign change isolated where N keeps one sign is refined only when
+        // it can be a maximum of |tau| (the test `accept` makes at the root).
+        let wanted = |dir: i8, u0: f64, u1: f64| {
+            let (a, b) = (eval(&self.n, u0), eval(&self.n, u1));
+            let one_sign = (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0);
+            !one_sign || (dir < 0) == (a > 0.0)
+        };
+        max_by_critical_points(&m, wanted, &mut accept, &mut best);
         best
     }
 
@@ -361,11 +364,18 @@ fn regular_speed(norm: &SpatialPH, sigma: &[f64; 5]) -> bool {
     if lo > 1e-12 * scale {
         return true;
     }
-    let mut m = eval(sigma, 0.0).min(eval(sigma, 1.0));
-    for t in roots_unit(&pder(sigma)) {
-        m = m.min(eval(sigma, t));
-    }
-    m / scale > SINGULAR_SPEED_RATIO
+    least_quartic(sigma).0 / scale > SINGULAR_SPEED_RATIO
+}
+
+/// The least value of the quartic `p` (power form) on [0, 1] and where:
+/// at an end or where `p'` rises through zero (no allocation).
+fn least_quartic(p: &[f64; 5]) -> (f64, f64) {
+    let (v0, v1) = (eval(p, 0.0), eval(p, 1.0));
+    let mut neg = if v1 < v0 { (-v1, 1.0) } else { (-v0, 0.0) };
+    let d: [f64; 4] = derivative(p);
+    let mut accept = |t: f64, _: i8| Some(-eval(p, t));
+    max_by_critical_points(&d, |dir, _, _| dir >= 0, &mut accept, &mut neg);
+    (-neg.0, neg.1)
 }
 
 /// The parameter of least `p` on [0, 1].

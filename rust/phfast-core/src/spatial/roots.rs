@@ -2,7 +2,8 @@
 //! finder ([`crate::poly::roots_in`]) up to its [`crate::poly::MAX_DEGREE`],
 //! beyond it the same method (Descartes' rule of signs on the Bernstein
 //! coefficients with de Casteljau bisection), each isolated root refined by
-//! bisection to the last bits. The torsion's critical points need degree 15.
+//! bisection to the last bits (the speed's and the climb angle's critical
+//! points; curvature and torsion use [`super::crit`]).
 
 use crate::poly;
 
@@ -128,7 +129,8 @@ mod tests {
         }
         let got = roots_unit(&c);
         assert_eq!(got.len(), 15, "{got:?}");
-        let crit = critical_points(&c);
+        let fixed: [f64; 16] = c.clone().try_into().unwrap();
+        let crit = critical_points(&fixed);
         assert_eq!(crit.len, 15);
         for (k, ((t, dir), r)) in crit.iter().zip(&rs).enumerate() {
             // Newton stops at the noise level: here a few 1e-7 wide.
