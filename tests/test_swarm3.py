@@ -1,50 +1,25 @@
 """phfast.swarm3: a swarm with altitude, its separation checked against an
-independent computation (positions from the control points by Bernstein
-evaluation, arc length by cumulative Simpson on a fine grid, inverted by
-interpolation, 200 001 instants)."""
+independent computation (``swarm3_ref``: positions from the control points
+by Bernstein evaluation, arc length by cumulative trapezoids on a fine grid,
+inverted by interpolation, 200 001 instants refined around the minima).
+The repairs: ``test_swarm3_repair.py``."""
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 
 from phfast import Pose3, Prism, Sphere
 from phfast.swarm3 import pair_separation3, plan_swarm3
-from plan3_ref import bernstein, derivative_cps
-
-
-def _positions_at(path, s: np.ndarray) -> np.ndarray:
-    """Points at arc lengths ``s`` (m), independently of phfast."""
-    out = np.full((len(s), 3), np.nan)
-    base = 0.0
-    segs = path.segments
-    for k, seg in enumerate(segs):
-        cp = seg.control_points
-        t = np.linspace(0, 1, 20001)
-        speed = np.linalg.norm(bernstein(derivative_cps(cp), t), axis=1)
-        cum = np.concatenate([[0.0], np.cumsum((speed[1:] + speed[:-1]) / 2 * np.diff(t))])
-        sel = (s >= base) & ((s < base + cum[-1]) | (k == len(segs) - 1))  # the last takes the rest
-        out[sel] = bernstein(cp, np.interp(s[sel] - base, cum, t))
-        base += cum[-1]
-    assert not np.isnan(out).any()
-    return out
-
-
-def dense_min(sp, i: int, j: int, n: int = 200001) -> float:
-    t = np.linspace(0, sp.arrival_time, n)
-    a, b = sp.results[i].path, sp.results[j].path
-    pa = _positions_at(a, np.minimum(sp.speeds[i] * t, a.length))
-    pb = _positions_at(b, np.minimum(sp.speeds[j] * t, b.length))
-    return float(np.linalg.norm(pa - pb, axis=1).min())
+from swarm3_ref import dense_min
 
 
 def test_layered_swap_is_separated_and_certified():
     starts = [Pose3(0, 0, 20, 0, 0), Pose3(60, 3, 27, math.pi, 0)]
     goals = [Pose3(60, 0, 20, 0, 0), Pose3(0, 3, 27, math.pi, 0)]
     sp = plan_swarm3(starts, goals, [Sphere((30, -8, 20), 2)], 0.2, 1.0, 5.0, 12.0)
-    assert sp.feasible and sp.separated and sp.reason is None
+    assert sp.feasible and sp.separated and sp.reason is None and sp.repairs == ()
     ref = dense_min(sp, 0, 1)
     assert sp.separation_bound <= ref + 1e-6 and sp.separation_bound >= 5.0
     assert sp.min_separation >= ref - 1e-4 * 60
@@ -52,12 +27,14 @@ def test_layered_swap_is_separated_and_certified():
     assert max(sp.speeds) == pytest.approx(12.0)
 
 
-def test_same_altitude_head_on_is_reported_not_separated():
+def test_same_altitude_head_on_without_repairs_is_reported_not_separated():
     starts = [Pose3(0, 0, 20, 0, 0), Pose3(60, 0, 20, math.pi, 0)]
     goals = [Pose3(60, 0, 20, 0, 0), Pose3(0, 0, 20, math.pi, 0)]
-    sp = plan_swarm3(starts, goals, [], 0.2, 1.0, 5.0, 10.0)
-    assert not sp.feasible and not sp.separated and "come within" in sp.reason
+    sp = plan_swarm3(starts, goals, [], 0.2, 1.0, 5.0, 10.0, repair_rounds=0)
+    assert not sp.feasible and not sp.separated and "come within" in sp.reason and sp.repairs == ()
     assert dense_min(sp, 0, 1) < 5.0 and sp.min_separation < 5.0
+    repaired = plan_swarm3(starts, goals, [], 0.2, 1.0, 5.0, 10.0)
+    assert repaired.feasible and repaired.repairs and dense_min(repaired, 0, 1) >= 5.0
 
 
 def test_near_miss_needs_refinement_and_stays_certified():
@@ -86,6 +63,10 @@ def test_vehicle_over_a_wall_in_a_swarm():
     ({"d_sep": -1.0}, ValueError, "d_sep"),
     ({"speed": 0.0}, ValueError, "speed"),
     ({"speed": "fast"}, TypeError, "speed"),
+    ({"starts": [(0, 0, 20, 0, 2.0)]}, ValueError, r"starts\[0\]\[4\]"),
+    ({"gamma_max": 0.0}, ValueError, "gamma_max"),
+    ({"tau_max": -1.0}, ValueError, "tau_max"),
+    ({"obstacles": "wall"}, TypeError, "obstacles"),
 ])
 def test_hostile_inputs(kwargs, exc, name):
     call = {"starts": [Pose3(0, 0, 20, 0, 0)], "goals": [Pose3(60, 0, 20, 0, 0)], "d_sep": 1.0, "speed": 10.0,

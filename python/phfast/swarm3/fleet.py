@@ -18,8 +18,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
 from .._core import Pose3
 from ..obstacles3 import Obstacle3
 from ..planning.verify import is_separated
@@ -117,11 +115,3 @@ class Fleet:
         a, b = len(self.conflicts(d_sep)), len(other.conflicts(d_sep))
         margin = 1e-3 * max(d_sep, 1e-9 * self.scale)
         return a < b or (a == b and self.deficit(d_sep) < other.deficit(d_sep) - margin)
-
-    def bound_matrix(self) -> np.ndarray:
-        """(n, n) certified separations (m), inf on the diagonal."""
-        n = len(self.results)
-        out = np.full((n, n), np.inf)
-        for (i, j), a in self.approaches.items():
-            out[i, j] = out[j, i] = a.bound
-        return out

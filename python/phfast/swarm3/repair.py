@@ -172,7 +172,10 @@ def _detour(sc: Scene3, fleet: Fleet, k: int, other: int, a: Approach, first: bo
     for g in DETOUR_GROWTH:
         sphere = Sphere(theirs, g * max(sc.d_sep, 1e-6))
         obs: list[Obstacle3] = [*sc.obstacles, *standins, sphere]
-        r = plan3(sc.starts[k], sc.goals[k], obs, b.kappa_max, b.d_safe, tau_max=b.tau_max, gamma_max=b.gamma_max)
+        try:
+            r = plan3(sc.starts[k], sc.goals[k], obs, b.kappa_max, b.d_safe, tau_max=b.tau_max, gamma_max=b.gamma_max)
+        except InvalidInputError:  # a stand-in the planner refuses: not a candidate
+            continue
         if not r.feasible or r.path is None:
             continue
         res = make_result3(r.path, list(sc.obstacles), b, "detour", r.waypoints, r.iterations, rule=r.rule,
