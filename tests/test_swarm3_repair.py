@@ -171,3 +171,23 @@ def test_repair_rounds_is_validated(value, exc):
     starts, goals = head_on()
     with pytest.raises(exc, match="repair_rounds"):
         plan_swarm3(starts, goals, d_sep=1.0, repair_rounds=value)
+
+
+def test_reshape_candidates_obey_every_bound():
+    # The reshape (the last repair kind) offers only paths re-checked
+    # exactly; each is checked here independently, on a three-segment path.
+    from phfast.swarm3.fleet import Fleet
+    from phfast.swarm3.plan import _scene
+    from phfast.swarm3.repair import RESHAPES, _reshape
+
+    starts, goals = x_crossing()
+    sp = plan_swarm3(starts, goals, [], KAPPA, D_SAFE, D_SEP, SPEED, gamma_max=GAMMA)
+    sc = _scene(starts, goals, [], KAPPA, D_SAFE, D_SEP, SPEED, None, GAMMA)
+    fleet = Fleet.of(sp.results, SPEED, D_SEP)
+    k = max(range(4), key=lambda i: len(sp.results[i].path.segments))
+    assert len(sp.results[k].path.segments) >= 2
+    cands = list(_reshape(sc, fleet, k))
+    assert 0 < len(cands) <= len(RESHAPES)
+    for _, res, _ in cands:
+        assert res.feasible and res.method == "reshape"
+        check_vehicle(res, starts[k], goals[k], [], KAPPA, D_SAFE, gamma_max=GAMMA)
