@@ -108,3 +108,55 @@ fn climb_bound_check_agrees_with_the_max_angle() {
         }
     }
 }
+
+#[test]
+fn the_torsion_numerator_has_degree_six() {
+    // The full triple product of the power forms, degree 9 slots: the
+    // terms of degree 7 to 9 that Shape drops are rounding noise.
+    for c in curves() {
+        let s = Shape::new(&c);
+        let h = s.h;
+        let d2: [[f64; 4]; 3] = h.map(|x| derivative(&x));
+        let d3: [[f64; 3]; 3] = d2.map(|x| derivative(&x));
+        let mut full = [0.0f64; 10];
+        for (i, j, l) in [(1, 2, 0), (2, 0, 1), (0, 1, 2)] {
+            let (a, b): ([f64; 8], [f64; 8]) = (mul_into(&h[i], &d2[j]), mul_into(&h[j], &d2[i]));
+            let x: [f64; 8] = std::array::from_fn(|k| a[k] - b[k]);
+            let y: [f64; 10] = mul_into(&x, &d3[l]);
+            for k in 0..10 {
+                full[k] += y[k];
+            }
+        }
+        let scale = h.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).powi(3);
+        for (k, v) in full.iter().enumerate() {
+            if k >= 7 {
+                assert!(v.abs() <= 1e-12 * scale, "degree {k}: {v} (scale {scale})");
+            } else {
+                assert_eq!(*v, s.n[k]);
+            }
+        }
+        assert!(s.n.iter().any(|v| v.abs() > 1e-6 * scale), "a test curve that twists");
+    }
+}
+
+#[test]
+fn maxima_of_interpolants_are_never_below_dense_sampling() {
+    // The default rule's curves between random poses (the batch's data).
+    let mut seed = 5u64;
+    let mut r = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for _ in 0..150 {
+        let a = crate::spatial::Pose3::new(r() * 50.0, r() * 50.0, r() * 20.0, r() * 3.2, r() * 1.2).unwrap();
+        let b = crate::spatial::Pose3::new(r() * 50.0, r() * 50.0, r() * 20.0, r() * 3.2, r() * 1.2).unwrap();
+        let (c, _) = crate::spatial::from_poses3(&a, &b, None, None, crate::spatial::Angles::Cubic).unwrap();
+        let s = Shape::new(&c);
+        for (exact, dense) in [
+            (s.max_curvature().0, dense_max(|t| s.curvature(t))),
+            (s.max_torsion().0, dense_max(|t| s.torsion(t).abs())),
+        ] {
+            assert!(exact >= dense * (1.0 - 1e-9) && exact <= dense * (1.0 + 1e-9), "{exact} vs {dense}");
+        }
+    }
+}
