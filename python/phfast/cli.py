@@ -205,11 +205,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if isinstance(sc, Scenario3):
         from .cli_plan3 import cmd_plan3
 
-        if req.exports:
-            raise UsageError("--export: 3-D scenarios have no flight exports (--json writes the spatial control points)")
         if args.method not in (None, "auto", "direct"):
             raise UsageError(f"--method: a 3-D scenario takes 'auto' or 'direct', got {args.method!r}")
-        return cmd_plan3(args, sc, _plot_target(args), print, _note)
+        return cmd_plan3(args, sc, _plot_target(args), print, _note, req)
     plotting = _plot_target(args)
     requested = args.method or sc.method
     t0 = time.perf_counter()

@@ -16,6 +16,13 @@ Formats (:data:`FORMATS`):
 * ``json``: the control-point JSON (``phfast plan --json``; for ``phfast
   swarm`` the content of ``swarm.json``).
 
+For a 3-D scenario (``phfast plan`` on a scenario of :mod:`phfast.scenario3`)
+the same formats: ``csv`` has ``z``, ``climb_angle`` and ``torsion`` columns
+(:mod:`phfast.flight.spatial`), ``geojson`` has ``[x, y, z]`` or ``[lon,
+lat, h]`` positions and the obstacles at their floors with their heights
+(:mod:`phfast.flight.export3`), and the missions fly the path's own z (m
+above home) at each waypoint, not an ``altitude_m``.
+
 Missions are written for feasible plans only (an infeasible plan is
 reported, and its missions are not written).
 """
@@ -35,7 +42,7 @@ from .args import MAX_SPEED, MIN_SPEED
 from .errors import InvalidInputError
 
 __all__ = ["FORMATS", "DEFAULT_TOLERANCE", "DEFAULT_RATE", "ExportRequest", "add_export_args", "check_exports",
-           "vehicle_file"]
+           "vehicle_file", "write_plan_exports", "write_plan3_exports", "write_swarm_exports"]
 
 FORMATS = ("csv", "geojson", "qgc", "wpl", "json")
 #: The chord tolerance of every exported waypoint list (m).
@@ -190,6 +197,40 @@ def write_plan_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str,
             note(f"--export {fmt}: the plan is infeasible; no mission is written to {file}")
         else:
             kw = {"origin": req.origin, "altitude_m": sc.altitude_m, "tolerance": req.tolerance}
+            if fmt == "qgc":
+                out.append((fmt, file, _text(write_qgc_plan, path, speed=req.speed, **kw)))
+            else:
+                out.append((fmt, file, _text(write_wpl, path, **kw)))
+    _write_all(out, say, "{fmt:<11} {file}")
+
+
+def write_plan3_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str, Any],
+                        say: Callable[[str], None], note: Callable[[str], None]) -> None:
+    """Writes the exports of one 3-D plan (``data``: its JSON, the spatial
+    control points)."""
+    from .flight.export import write_control_points_json, write_csv
+    from .flight.export3 import write_geojson3
+    from .flight.mission import write_qgc_plan, write_wpl
+    from .flight.spatial import spatial_setpoints
+
+    path = result.path
+    out: list[tuple[str, Path, str]] = []
+    for fmt, file in req.exports:
+        if fmt == "json":
+            out.append((fmt, file, _text(write_control_points_json, data)))
+        elif path is None:
+            note(f"--export {fmt}: no path was built; {file} is not written")
+        elif fmt == "geojson":
+            props = {"feasible": result.feasible, "method": result.method, "scenario": sc.name}
+            out.append((fmt, file, _text(write_geojson3, [path], tolerance=req.tolerance, origin=req.origin,
+                                         properties=props, obstacles=list(sc.obstacles))))
+        elif fmt == "csv":
+            assert req.speed is not None  # check_exports requires --speed for csv
+            out.append((fmt, file, _text(write_csv, spatial_setpoints(path, req.rate, speed=req.speed))))
+        elif not result.feasible:
+            note(f"--export {fmt}: the plan is infeasible; no mission is written to {file}")
+        else:
+            kw = {"origin": req.origin, "tolerance": req.tolerance}
             if fmt == "qgc":
                 out.append((fmt, file, _text(write_qgc_plan, path, speed=req.speed, **kw)))
             else:

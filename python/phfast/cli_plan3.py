@@ -1,6 +1,7 @@
 """``phfast plan FILE.toml`` for a 3-D scenario (:mod:`phfast.scenario3`):
-the summary with the 3-D metrics, ``--json`` (the spatial control points)
-and ``--plot`` (the 3-D figure)."""
+the summary with the 3-D metrics, ``--json`` (the spatial control points),
+``--plot`` (the 3-D figure) and ``--export FMT FILE`` (every format of
+:mod:`phfast.cli_export`; the missions fly the path's own z)."""
 
 from __future__ import annotations
 
@@ -84,17 +85,24 @@ def plan_data3(r: PlanResult3, *, scenario: str, source: str, requested: str, se
 
 
 def cmd_plan3(args: argparse.Namespace, sc: Scenario3, plotting: Any, out: Callable[[str], None],
-              note: Callable[[str], None]) -> int:
-    """Plans ``sc``, prints the summary, writes ``--json`` / ``--plot``."""
+              note: Callable[[str], None], req: Any = None) -> int:
+    """Plans ``sc``, prints the summary, writes ``--json`` / ``--plot`` and
+    the exports of ``req`` (a checked :class:`phfast.cli_export.ExportRequest`:
+    every argument was refused or accepted before planning)."""
     requested = args.method or sc.method
     t0 = time.perf_counter()
     r = sc.plan(requested)
     dt = time.perf_counter() - t0
     out(summary_text3(sc, args.scenario, requested, r, dt))
+    data = plan_data3(r, scenario=sc.name, source=str(args.scenario), requested=requested, seconds=dt)
     if args.json:
-        data = plan_data3(r, scenario=sc.name, source=str(args.scenario), requested=requested, seconds=dt)
         write_text(json_text(data), args.json)
         out(f"json        {args.json}")
+    if req is not None and req.exports:
+        from .cli_common import _write_exports
+        from .cli_export import write_plan3_exports
+
+        _write_exports(write_plan3_exports, req, sc, r, data)
     if plotting is not None:
         from .plots.plan3_fig import plot_plan3
 

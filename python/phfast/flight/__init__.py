@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from .interpolator import ParameterSteps, exact_parameters, farouki_shah, farouki_shah_step, time_grid
 from .polyline import Polyline, chord_deviation_bound, polyline
+from .spatial import COLUMNS3, Setpoints3, spatial_setpoints
 from .setpoints import COLUMNS, INTERPOLATORS, Setpoints, setpoints, swarm_setpoints
 from .timelaw import G0, SpeedLimits, SpeedProfile, speed_profile
 
@@ -27,4 +28,7 @@ __all__ = [
     "Setpoints",
     "setpoints",
     "swarm_setpoints",
+    "COLUMNS3",
+    "Setpoints3",
+    "spatial_setpoints",
 ]

@@ -45,8 +45,8 @@ __all__ = [
 ]
 
 #: Units of the setpoint columns, written into the CSV header as ``name (unit)``.
-CSV_UNITS = {"vehicle": "", "t": "s", "x": "m", "y": "m", "heading": "rad", "speed": "m/s", "curvature": "1/m",
-             "bank": "rad", "s": "m"}
+CSV_UNITS = {"vehicle": "", "t": "s", "x": "m", "y": "m", "z": "m", "heading": "rad", "climb_angle": "rad",
+             "speed": "m/s", "curvature": "1/m", "torsion": "1/m", "bank": "rad", "s": "m"}
 #: The most sides of the polygon drawn for a circle (its outward deviation
 #: is then reported when larger than the tolerance).
 MAX_CIRCLE_SIDES = 65536
@@ -136,11 +136,13 @@ def _as_paths(paths: Any) -> list[PathLike]:
     if isinstance(paths, (PHPath, PHQuintic)):
         return [paths]
     if isinstance(paths, (str, bytes)) or not hasattr(paths, "__iter__"):
-        raise TypeError(f"paths must be a PHPath, a PHQuintic or a sequence of them, got {args.describe(paths)}")
+        raise TypeError(f"paths must be a PHPath, a PHQuintic or a sequence of them (spatial paths: "
+                        f"phfast.flight.export3.to_geojson3), got {args.describe(paths)}")
     out = list(paths)
     for i, p in enumerate(out):
         if not isinstance(p, (PHPath, PHQuintic)):
-            raise TypeError(f"paths[{i}] must be a PHPath or a PHQuintic, got {args.describe(p)}")
+            raise TypeError(f"paths[{i}] must be a PHPath or a PHQuintic (spatial paths: "
+                            f"phfast.flight.export3.to_geojson3), got {args.describe(p)}")
     return out
 
 

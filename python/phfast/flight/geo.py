@@ -41,6 +41,7 @@ __all__ = [
     "parse_origin",
     "as_altitude",
     "local_to_wgs84",
+    "local3_to_wgs84",
     "wgs84_to_local",
     "heading_to_yaw_deg",
     "placement_shift",
@@ -109,8 +110,8 @@ def _pymap3d() -> Any:
     return pymap3d
 
 
-def _local_points(points: Any, name: str) -> np.ndarray:
-    pts = args.as_real_array(points, name, (None, 2))
+def _local_points(points: Any, name: str, dim: int = 2) -> np.ndarray:
+    pts = args.as_real_array(points, name, (None, dim))
     if pts.size and not float(np.max(np.abs(pts))) <= args.MAX_COORD:
         raise InvalidInputError(f"{name}: coordinates must be within +-{args.MAX_COORD:g} m")
     return pts
@@ -126,6 +127,22 @@ def local_to_wgs84(points: Any, origin: Origin | Sequence[float]) -> np.ndarray:
     lat, lon, h = pm.enu2geodetic(pts[:, 0], pts[:, 1], np.zeros(len(pts)), o.lat, o.lon, o.alt, deg=True)
     out = np.column_stack([np.asarray(lat, float), np.asarray(lon, float), np.asarray(h, float)])
     # Longitudes in [-180, 180] (the conversion may return a value a hair past).
+    out[:, 1] = (out[:, 1] + 180.0) % 360.0 - 180.0
+    if not np.all(np.isfinite(out)):  # pragma: no cover - the inputs are bounded
+        raise InvalidInputError("points: the WGS84 conversion is not finite (points too far from the origin?)")
+    return out
+
+
+def local3_to_wgs84(points: Any, origin: Origin | Sequence[float]) -> np.ndarray:
+    """``(N, 3)`` ``[lat deg, lon deg, h m]``: the local points ``(N, 3)``
+    (x east, y north, z up, m) as the ENU points ``(x, y, z)`` of
+    ``origin`` (pymap3d ``enu2geodetic``); ``h`` is the ellipsoidal height
+    (m). :func:`wgs84_to_local` is the inverse (its ``up`` is z)."""
+    o = as_origin(origin)
+    pts = _local_points(points, "points", 3)
+    pm = _pymap3d()
+    lat, lon, h = pm.enu2geodetic(pts[:, 0], pts[:, 1], pts[:, 2], o.lat, o.lon, o.alt, deg=True)
+    out = np.column_stack([np.asarray(lat, float), np.asarray(lon, float), np.asarray(h, float)])
     out[:, 1] = (out[:, 1] + 180.0) % 360.0 - 180.0
     if not np.all(np.isfinite(out)):  # pragma: no cover - the inputs are bounded
         raise InvalidInputError("points: the WGS84 conversion is not finite (points too far from the origin?)")

@@ -1,5 +1,8 @@
 """Certified polylines: a path as waypoints joined by straight legs, never
-farther than a stated tolerance (m) from the exact curve.
+farther than a stated tolerance (m) from the exact curve; planar paths
+(``PHPath``, ``PHQuintic``: waypoints ``(N, 2)``) and spatial ones
+(``SpatialPHPath``, ``SpatialPHQuintic``: ``(N, 3)``, the pieces split by
+de Casteljau in :mod:`phfast.flight.polyline3`).
 
 Each leg is the chord of a piece of one PH quintic. The piece lies in the
 convex hull of its Bezier control points (those of ``sub_curve``), and the
@@ -14,12 +17,14 @@ tolerance. Used by the GIS and autopilot exports and by ``to_shapely``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 
-from .._core import PHPath, PHQuintic
+from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..planning.verify import CLEAR_RTOL
+from .polyline3 import spatial_segment_params
 
 __all__ = ["Polyline", "polyline", "chord_deviation_bound", "MAX_HALVINGS"]
 
@@ -29,7 +34,7 @@ MAX_HALVINGS = 30
 
 
 class Polyline(NamedTuple):
-    """Waypoints ``points`` ``(N, 2)`` (m) of a path, their arc lengths ``s``
+    """Waypoints ``points`` ``(N, 2)``, or ``(N, 3)`` for a spatial path (m), of a path, their arc lengths ``s``
     ``(N,)`` (m) along it, and the certified bound ``deviation`` (m) on the
     distance between the polyline and the curve (<= the tolerance asked)."""
 
@@ -40,7 +45,8 @@ class Polyline(NamedTuple):
 
 def chord_deviation_bound(control_points: np.ndarray) -> float:
     """Upper bound (m) on the distance between a Bezier piece with these
-    ``(6, 2)`` control points and its chord (first to last point)."""
+    ``(6, 2)`` or ``(6, 3)`` control points and its chord segment (first to
+    last point): the largest distance of a control point to the segment."""
     cp = np.asarray(control_points, dtype=float)
     a, b = cp[0], cp[-1]
     e = b - a
@@ -72,7 +78,7 @@ def _segment_params(q: PHQuintic, tolerance: float) -> tuple[list[float], float]
     return knots, worst
 
 
-def polyline(path: PHPath | PHQuintic, tolerance: float) -> Polyline:
+def polyline(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, tolerance: float) -> Polyline:
     """The path's certified polyline: waypoints at the ends of every
     segment and wherever needed so that no point of the curve is farther
     than ``tolerance`` (m) from the polyline, and no polyline point farther
@@ -80,14 +86,17 @@ def polyline(path: PHPath | PHQuintic, tolerance: float) -> Polyline:
 
     ``tolerance`` must be finite, positive and at least ``CLEAR_RTOL`` x
     max(1 m, the path length): below that the rounding of the pieces'
-    control points is not negligible against it.
+    control points is not negligible against it. A spatial path gives
+    ``(N, 3)`` waypoints, certified the same way in 3-D.
     """
-    if isinstance(path, PHQuintic):
+    segments: Sequence[PHQuintic | SpatialPHQuintic]
+    if isinstance(path, (PHQuintic, SpatialPHQuintic)):
         segments = [path]
-    elif isinstance(path, PHPath):
+    elif isinstance(path, (PHPath, SpatialPHPath)):
         segments = path.segments
     else:
-        raise TypeError(f"path must be a PHPath or a PHQuintic, got {type(path).__name__}")
+        raise TypeError(f"path must be a PHPath, a PHQuintic, a SpatialPHPath or a SpatialPHQuintic, "
+                        f"got {type(path).__name__}")
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float, np.floating, np.integer)):
         raise TypeError(f"tolerance must be a real number (m), got {type(tolerance).__name__}")
     tol = float(tolerance)
@@ -96,7 +105,10 @@ def polyline(path: PHPath | PHQuintic, tolerance: float) -> Polyline:
         raise ValueError(f"tolerance must be finite and >= {floor:.3g} m (1e-9 of the path's scale), got {tolerance}")
     points, lengths, worst, offset = [], [], 0.0, 0.0
     for k, q in enumerate(segments):
-        knots, bound = _segment_params(q, tol)
+        if isinstance(q, SpatialPHQuintic):
+            knots, bound = spatial_segment_params(q, tol, chord_deviation_bound, MAX_HALVINGS)
+        else:
+            knots, bound = _segment_params(q, tol)
         worst = max(worst, bound)
         ts = np.asarray(knots if k == 0 else knots[1:])  # a segment's start is the previous end
         points.append(q.point(ts))

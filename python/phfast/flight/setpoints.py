@@ -17,16 +17,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 import numpy.typing as npt
 
 from .. import args
-from .._core import PHPath, PHQuintic
+from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
 from ..swarm.results import SwarmPlan
 from .interpolator import MAX_SETPOINTS, MAX_STEPS, as_path, as_profile, farouki_shah, time_grid
+from .spatial import Setpoints3, spatial_setpoints
 from .timelaw import G0, SpeedLimits, SpeedProfile, speed_profile
 
 __all__ = ["COLUMNS", "INTERPOLATORS", "Setpoints", "setpoints", "swarm_setpoints"]
@@ -113,16 +114,38 @@ def _rate(rate_hz: Any) -> float:
     return args.real(rate_hz, "rate_hz", lo=0.0, lo_open=True, unit="Hz")
 
 
+@overload
 def setpoints(path: PHPath | PHQuintic, rate_hz: float, *, speed: float | None = None,
               profile: SpeedProfile | None = None, limits: SpeedLimits | None = None,
-              interpolator: str = "exact") -> Setpoints:
+              interpolator: str = "exact") -> Setpoints: ...
+@overload
+def setpoints(path: SpatialPHPath | SpatialPHQuintic, rate_hz: float, *, speed: float | None = None,
+              profile: SpeedProfile | None = None, limits: SpeedLimits | None = None,
+              interpolator: str = "exact") -> Setpoints3: ...
+def setpoints(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, rate_hz: float, *,
+              speed: float | None = None, profile: SpeedProfile | None = None, limits: SpeedLimits | None = None,
+              interpolator: str = "exact") -> Setpoints | Setpoints3:
     """The setpoints of ``path`` flown by one law at ``rate_hz`` (Hz, finite
     > 0): exactly one of ``speed`` (constant, m/s), ``profile`` (a
     SpeedProfile of this path) or ``limits`` (the time-optimal profile of
     :func:`speed_profile`, from and to the fastest speeds allowed). More than
     :data:`MAX_SETPOINTS` samples are refused (ValueError naming
     ``rate_hz``) before any array is allocated. ``interpolator``: one of
-    :data:`INTERPOLATORS`."""
+    :data:`INTERPOLATORS`.
+
+    A spatial path (``SpatialPHPath``, ``SpatialPHQuintic``) gives
+    :class:`phfast.flight.spatial.Setpoints3` (with ``z``, ``climb_angle``
+    and ``torsion``) at a constant ``speed`` only: ``profile``, ``limits``
+    or another interpolator than ``"exact"`` is refused naming it."""
+    if isinstance(path, (SpatialPHPath, SpatialPHQuintic)):
+        for name, law in (("profile", profile), ("limits", limits)):
+            if law is not None:
+                raise InvalidInputError(f"{name}: a spatial path is flown at a constant speed only (give speed)")
+        if interpolator != "exact":
+            raise InvalidInputError(f"interpolator: a spatial path takes 'exact' only, got {interpolator!r}")
+        if speed is None:
+            raise InvalidInputError("speed: a spatial path needs a constant speed (m/s)")
+        return spatial_setpoints(path, rate_hz, speed=speed)
     p = as_path(path)
     rate = _rate(rate_hz)
     given = [name for name, v in (("speed", speed), ("profile", profile), ("limits", limits)) if v is not None]

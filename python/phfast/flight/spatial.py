@@ -1,0 +1,157 @@
+"""Timed setpoints of spatial paths (``SpatialPHPath``, ``SpatialPHQuintic``)
+at a constant speed, and the path quantities the 3-D exports share.
+
+Each setpoint is a time ``t`` (s), position ``x``, ``y``, ``z`` (m; x east,
+y north, z up), ``heading`` (rad, in (-pi, pi]: the direction of the
+tangent's horizontal part, east = 0, counter-clockwise; 0 where the tangent
+is vertical), ``climb_angle`` (rad, in [-pi/2, pi/2], positive climbing),
+``speed`` (m/s), ``curvature`` (1/m, >= 0: a space curve has no turning
+sign), signed ``torsion`` (1/m), arc length ``s`` (m) and ``vehicle``
+(int64, 0 for one path). Times are those of
+:func:`phfast.flight.interpolator.time_grid`: ``k / rate_hz`` and the
+duration ``L / v`` at the end. At a segment join the curvature and torsion
+are those of the segment that starts there.
+
+Only constant speed: the planar time-optimal law (``speed_profile``) takes
+each cell's exact max |kappa| from the planar core batch, which has no
+spatial counterpart; a spatial law would need one core call per cell.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .. import args
+from .._core import SpatialPHPath, SpatialPHQuintic
+from ..errors import InvalidInputError
+from .interpolator import time_grid
+
+__all__ = ["COLUMNS3", "Setpoints3", "as_spatial_path", "spatial_setpoints", "locate", "tangents",
+           "heading_of"]
+
+F64 = npt.NDArray[np.float64]
+I64 = npt.NDArray[np.int64]
+
+#: The columns of :class:`Setpoints3`, in order.
+COLUMNS3 = ("vehicle", "t", "x", "y", "z", "heading", "climb_angle", "speed", "curvature", "torsion", "s")
+
+
+@dataclass(frozen=True)
+class Setpoints3:
+    """Timed setpoints of a spatial path as columns of equal length (module
+    doc for units); float64 arrays except ``vehicle`` (int64). Read-only."""
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    heading: np.ndarray
+    climb_angle: np.ndarray
+    speed: np.ndarray
+    curvature: np.ndarray
+    torsion: np.ndarray
+    s: np.ndarray
+    vehicle: np.ndarray
+
+    def __post_init__(self) -> None:
+        n = None
+        for f in fields(self):
+            dtype = np.int64 if f.name == "vehicle" else np.float64
+            a = np.ascontiguousarray(getattr(self, f.name), dtype=dtype)
+            if a.ndim != 1 or (n is not None and len(a) != n):
+                raise InvalidInputError(f"Setpoints3.{f.name} must be 1-D of the same length as t")
+            n = len(a)
+            a.setflags(write=False)
+            object.__setattr__(self, f.name, a)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The columns by name, in :data:`COLUMNS3` order."""
+        return {c: getattr(self, c) for c in COLUMNS3}
+
+    def as_array(self) -> F64:
+        """``(n, 11)`` float64, columns in :data:`COLUMNS3` order."""
+        return np.column_stack([getattr(self, c).astype(np.float64) for c in COLUMNS3])
+
+
+def as_spatial_path(path: Any, name: str = "path") -> SpatialPHPath:
+    """A SpatialPHQuintic as a one-segment SpatialPHPath (TypeError naming
+    ``name`` for anything but these two)."""
+    if isinstance(path, SpatialPHQuintic):
+        return SpatialPHPath([path])
+    if isinstance(path, SpatialPHPath):
+        return path
+    raise TypeError(f"{name} must be a SpatialPHPath or a SpatialPHQuintic, got {args.describe(path)}")
+
+
+def locate(path: SpatialPHPath, s: F64) -> tuple[I64, F64]:
+    """``(segment, parameter)`` of arc lengths ``s`` (m, clipped to [0, L]):
+    the segment that starts at or before s (the last one at L) and the exact
+    inverse of its arc length there."""
+    segs = path.segments
+    offsets = np.concatenate([[0.0], np.cumsum([q.length for q in segs])])
+    ss = np.clip(np.asarray(s, dtype=float), 0.0, path.length)
+    seg = np.clip(np.searchsorted(offsets, ss, side="right") - 1, 0, len(segs) - 1).astype(np.int64)
+    xi = np.empty(len(ss))
+    for j, q in enumerate(segs):  # per segment, vectorised inside
+        m = seg == j
+        if np.any(m):
+            xi[m] = np.clip(np.asarray(q.param_at_length(np.clip(ss[m] - offsets[j], 0.0, q.length)), float), 0.0, 1.0)
+    return seg, xi
+
+
+def tangents(path: SpatialPHPath, seg: I64, xi: F64) -> F64:
+    """Unit tangents ``(n, 3)`` at segment parameters (the frames' first row)."""
+    out = np.empty((len(xi), 3))
+    for j, q in enumerate(path.segments):
+        m = seg == j
+        if np.any(m):
+            out[m] = np.asarray(q.frame(xi[m]), dtype=float).reshape(-1, 3, 3)[:, 0, :]
+    return out
+
+
+def heading_of(tangent: F64) -> F64:
+    """Headings (rad, in (-pi, pi]) of tangents ``(n, 3)``: of their
+    horizontal part, counter-clockwise from east (0 for a vertical one)."""
+    h = np.arctan2(tangent[:, 1], tangent[:, 0])
+    return np.asarray(np.where(h <= -math.pi, math.pi, h), dtype=float)
+
+
+def _per_segment(path: SpatialPHPath, seg: I64, xi: F64, what: str) -> F64:
+    out = np.empty(len(xi))
+    for j, q in enumerate(path.segments):
+        m = seg == j
+        if np.any(m):
+            out[m] = getattr(q, what)(xi[m])
+    return out
+
+
+def spatial_setpoints(path: SpatialPHPath | SpatialPHQuintic, rate_hz: float, *, speed: float) -> Setpoints3:
+    """The setpoints of the spatial ``path`` flown at the constant ``speed``
+    (m/s) at ``rate_hz`` (Hz, finite > 0): ``s = v t`` (the last sample at
+    the path's end), positions ``point_at_length(s)``. More than
+    ``MAX_SETPOINTS`` samples are refused (ValueError naming ``rate_hz``)
+    before any array is allocated."""
+    p = as_spatial_path(path)
+    rate = args.real(rate_hz, "rate_hz", lo=0.0, lo_open=True, unit="Hz")
+    v = args.as_speed(speed, "speed")
+    duration = p.length / v
+    if not duration > 0:
+        raise InvalidInputError(f"path has length {p.length!r} m: no setpoints")
+    t = time_grid(duration, rate)  # the size check, before allocating
+    s = np.minimum(t * v, p.length)
+    s[-1] = p.length
+    seg, xi = locate(p, s)
+    pts = np.asarray(p.point_at_length(s), dtype=float).reshape(-1, 3)
+    tan = tangents(p, seg, xi)
+    return Setpoints3(t=t, x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], heading=heading_of(tan),
+                      climb_angle=_per_segment(p, seg, xi, "climb_angle"), speed=np.full(len(t), v),
+                      curvature=_per_segment(p, seg, xi, "curvature"), torsion=_per_segment(p, seg, xi, "torsion"),
+                      s=s, vehicle=np.zeros(len(t), dtype=np.int64))
