@@ -25,6 +25,7 @@ nav:
   - Scenario files: scenarios.md
   - Command line: cli.md
   - "Flight and export": flight.md
+  - "3-D flight and export": flight3.md
   - API reference:
       - phfast: api/index.md
       - phfast._core (Rust extension): api/core.md
