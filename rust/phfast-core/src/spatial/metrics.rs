@@ -186,6 +186,12 @@ impl Shape {
             d2[i] = (((4.0 * h[4]) * t + 3.0 * h[3]) * t + 2.0 * h[2]) * t + h[1];
             d3[i] = ((12.0 * h[4]) * t + 6.0 * h[3]) * t + 2.0 * h[2];
         }
+        // |r' x r''| = 2 sigma |g_perp|, g from the generator's products:
+        // exactly 0 on a straight stretch, where the cross product of the
+        // power-form derivatives is rounding noise.
+        if self.g_perp(t) == 0.0 {
+            return 0.0;
+        }
         let c = cross3(d1, d2);
         let cc = dot3(c, c);
         let num = dot3(c, d3);
@@ -203,11 +209,7 @@ impl Shape {
     /// Least speed over [0, 1] relative to `max |A_k|^2` (normalised).
     pub fn speed_ratio(&self) -> f64 {
         let scale = self.norm.a.iter().fold(0.0f64, |m, q| m.max(q.norm_sqr()));
-        let mut m = eval(&self.sigma, 0.0).min(eval(&self.sigma, 1.0));
-        for t in roots_unit(&pder(&self.sigma)) {
-            m = m.min(eval(&self.sigma, t));
-        }
-        m / scale
+        least_quartic(&self.sigma, |t| self.norm.speed(t)).0 / scale
     }
 
     /// True when the speed has no zero on [0, 1].
@@ -215,10 +217,15 @@ impl Shape {
         self.regular
     }
 
+    /// The parameter of least speed on [0, 1] (`sigma = |A(t)|^2`).
+    fn least_speed(&self) -> f64 {
+        least_quartic(&self.sigma, |t| self.norm.speed(t)).1
+    }
+
     /// Exact max |kappa| (1/m) and a parameter where it is attained.
     pub fn max_curvature(&self) -> (f64, f64) {
         if !self.is_regular() {
-            return (f64::INFINITY, least(&self.sigma));
+            return (f64::INFINITY, self.least_speed());
         }
         // kappa^2 = 4 k^4 R / sigma^4: kappa' has the sign of
         // m = R' sigma - 4 R sigma' (degree 7); its maxima are where m falls.
@@ -245,7 +252,7 @@ impl Shape {
             return (0.0, 0.0); // planar to round-off
         }
         if !self.is_regular() {
-            return (f64::INFINITY, least(&self.sigma));
+            return (f64::INFINITY, self.least_speed());
         }
         // A zero of R (an inflection) with N != 0 there: unbounded.
         let rscale = self.r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -260,7 +267,7 @@ impl Shape {
             r.iter().sum::<f64>(),
         ];
         if rb.iter().any(|&v| !(v > 1e-20 * rscale)) {
-            let rmin = least_quartic(r);
+            let rmin = least_quartic(r, |t| self.g_perp(t).powi(2));
             if rmin.0 <= 1e-24 * rscale {
                 return (f64::INFINITY, rmin.1);
             }
@@ -316,14 +323,18 @@ impl Shape {
         (q.value * self.k2, q.error_bound * self.k2)
     }
 
-    /// Climb (flight-path) angle `asin(z' / sigma)` (rad, up positive).
+    /// Climb (flight-path) angle `asin(z' / sigma)` (rad, up positive),
+    /// computed as `atan2(z', |(x', y')|)` from `r'(t) = A(t) i A*(t)` with
+    /// the generator in Bernstein form: every digit next to vertical flight
+    /// (where `asin` of a ratio next to 1 keeps half of them) and next to a
+    /// stationary point (where the power-form hodograph is rounding noise);
+    /// at a stationary point the limit direction.
     pub fn climb_angle(&self, t: f64) -> f64 {
-        let s = self.norm.speed(t);
-        if !(s > 0.0) {
-            let d = self.norm.tangent(t);
-            return d[2].clamp(-1.0, 1.0).asin();
+        let mut d = self.norm.a_at(t).sandwich(0);
+        if d == [0.0; 3] || !d.iter().all(|v| v.is_finite()) {
+            d = self.norm.tangent(t);
         }
-        (eval(&self.h[2], t) / s).clamp(-1.0, 1.0).asin()
+        d[2].atan2(d[0].hypot(d[1]))
     }
 
     /// Exact max |gamma| (rad) and a parameter where it is attained.
@@ -333,7 +344,7 @@ impl Shape {
         let mut best = best_of(&m, |t| self.climb_angle(t).abs());
         if !self.is_regular() {
             // At a stationary point the direction is the limit: included.
-            let t = least(&self.sigma);
+            let t = self.least_speed();
             let g = self.climb_angle(t).abs();
             if g > best.0 {
                 best = (g, t);
@@ -364,30 +375,21 @@ fn regular_speed(norm: &SpatialPH, sigma: &[f64; 5]) -> bool {
     if lo > 1e-12 * scale {
         return true;
     }
-    least_quartic(sigma).0 / scale > SINGULAR_SPEED_RATIO
+    // sigma from the generator, |A(t)|^2: exactly 0 where A vanishes (the
+    // power form at t = 1 is a rounded sum of five terms).
+    least_quartic(sigma, |t| norm.speed(t)).0 / scale > SINGULAR_SPEED_RATIO
 }
 
-/// The least value of the quartic `p` (power form) on [0, 1] and where:
-/// at an end or where `p'` rises through zero (no allocation).
-fn least_quartic(p: &[f64; 5]) -> (f64, f64) {
-    let (v0, v1) = (eval(p, 0.0), eval(p, 1.0));
+/// The least value on [0, 1] of the quartic `p` (power form), evaluated by
+/// `f` (a more accurate form of the same polynomial), and where: at an end
+/// or where `p'` rises through zero (no allocation).
+fn least_quartic(p: &[f64; 5], f: impl Fn(f64) -> f64) -> (f64, f64) {
+    let (v0, v1) = (f(0.0), f(1.0));
     let mut neg = if v1 < v0 { (-v1, 1.0) } else { (-v0, 0.0) };
     let d: [f64; 4] = derivative(p);
-    let mut accept = |t: f64, _: i8| Some(-eval(p, t));
+    let mut accept = |t: f64, _: i8| Some(-f(t));
     max_by_critical_points(&d, |dir, _, _| dir >= 0, &mut accept, &mut neg);
     (-neg.0, neg.1)
-}
-
-/// The parameter of least `p` on [0, 1].
-fn least(p: &[f64]) -> f64 {
-    let mut best = (eval(p, 0.0), 0.0);
-    for t in roots_unit(&pder(p)).into_iter().chain([1.0]) {
-        let v = eval(p, t);
-        if v < best.0 {
-            best = (v, t);
-        }
-    }
-    best.1
 }
 
 /// The largest `f` over the ends and the roots of `m` in [0, 1].
