@@ -732,3 +732,5 @@ def clearance3(control_points: npt.ArrayLike, shape: object) -> Clearance3:
 def clearance3_lower_bound(control_points: npt.ArrayLike, shape: object) -> float: ...
 def clearance3_matrix(control_points: npt.ArrayLike, shapes: Sequence[object], cutoff: _Real | None = None) -> _F64:
     """(N, K) clearances (m) of (N, 6, 3) control polygons' curves; inf beyond ``cutoff``."""
+def clearance3_at_least(control_points: npt.ArrayLike, shapes: Sequence[object], threshold: _Real) -> npt.NDArray[np.bool_]:
+    """(N,) whether each curve's clearance (m) from every shape is > 0 and >= ``threshold`` (m)."""

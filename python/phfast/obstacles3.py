@@ -37,6 +37,7 @@ __all__ = [
     "clearance3",
     "clearance3_lower_bound",
     "clearance3_matrix",
+    "clearance3_at_least",
 ]
 
 Clearance3 = _core.Clearance3
@@ -237,13 +238,8 @@ def clearance3_lower_bound(curve: Any, obstacle: Obstacle3) -> float:
     return _core.clearance3_lower_bound(_control_points(curve, "curve"), _as_obstacle3(obstacle, "obstacle"))
 
 
-def clearance3_matrix(curves: Any, obstacles: Sequence[Obstacle3], cutoff: float | None = None) -> np.ndarray:
-    """Clearance (m) of every curve from every obstacle, ``(N, K)`` float64,
-    each entry :func:`clearance3`'s distance bit for bit (parallel, the same
-    on any thread count). ``curves``: ``(N, 6, 3)`` control points, an object
-    whose ``control_points`` has that shape, or a sequence of curves. With
-    ``cutoff`` (m), pairs whose bounding boxes are farther apart than it are
-    skipped and reported as ``inf``."""
+def _curves_and_shapes(curves: Any, obstacles: Sequence[Obstacle3]) -> tuple[np.ndarray, list[_core.Shape3]]:
+    """``(N, 6, 3)`` control points (m) and the core shapes, checked."""
     cp = getattr(curves, "control_points", None)
     if cp is None and isinstance(curves, (list, tuple)) and curves and hasattr(curves[0], "control_points"):
         cp = np.stack([_control_points(c, f"curves[{i}]") for i, c in enumerate(curves)])
@@ -254,6 +250,32 @@ def clearance3_matrix(curves: Any, obstacles: Sequence[Obstacle3], cutoff: float
         items = list(obstacles)
     except TypeError:
         raise TypeError(f"obstacles must be a sequence of 3-D obstacles, got {args.describe(obstacles)}") from None
-    shapes = [_as_obstacle3(o, f"obstacles[{i}]") for i, o in enumerate(items)]
+    return arr, [_as_obstacle3(o, f"obstacles[{i}]") for i, o in enumerate(items)]
+
+
+def clearance3_matrix(curves: Any, obstacles: Sequence[Obstacle3], cutoff: float | None = None) -> np.ndarray:
+    """Clearance (m) of every curve from every obstacle, ``(N, K)`` float64,
+    each entry :func:`clearance3`'s distance bit for bit (parallel, the same
+    on any thread count). ``curves``: ``(N, 6, 3)`` control points, an object
+    whose ``control_points`` has that shape, or a sequence of curves. With
+    ``cutoff`` (m), pairs whose bounding boxes are farther apart than it are
+    skipped and reported as ``inf``."""
+    arr, shapes = _curves_and_shapes(curves, obstacles)
     cut = None if cutoff is None else args.distance(cutoff, "cutoff")
     return _core.clearance3_matrix(arr, shapes, cut)
+
+
+def clearance3_at_least(curves: Any, obstacles: Sequence[Obstacle3], threshold: float) -> np.ndarray:
+    """For every curve (as :func:`clearance3_matrix` takes them), whether its
+    clearance from every obstacle is ``> 0`` and ``>= threshold`` (m, finite,
+    may be negative): an ``(N,)`` bool array. The answer is the one
+    :func:`clearance3`'s distance gives, decided far more cheaply: bounding
+    boxes first, then a certified branch and bound that stops as soon as its
+    bounds settle the question (a curve point closer than ``threshold`` less
+    the tolerance, or lower bounds reaching ``threshold``); only a curve whose
+    true minimum is within the tolerance (1e-9 x the scene scale) of
+    ``threshold`` is searched exactly. Each curve stops at its first failing
+    obstacle; the GIL is released."""
+    arr, shapes = _curves_and_shapes(curves, obstacles)
+    t = args.real(threshold, "threshold", lo=-args.MAX_COORD, hi=args.MAX_COORD, unit="m")
+    return _core.clearance3_at_least(arr, shapes, t)

@@ -7,10 +7,12 @@ its chord ``c``), so one ``spatial_poses_batch`` call per grid point
 (m per unit t). Lengths scale by ``c``, curvature and torsion by ``1 / c``,
 control points back by ``c`` and the translation; the climb angle is
 scale-free. Every bound is checked by the rules of
-:mod:`phfast.planning.verify` (:func:`clear_mask` on the certified clearance
-of the scaled control points, :func:`kappa_mask` for curvature and torsion,
-:func:`climb_mask` on the exact max climb angle, the one check taken per
-curve: it runs in order of length and stops at the first piece that passes).
+:mod:`phfast.planning.verify` (its clearance rule decided on the scaled
+control points by :func:`~phfast.obstacles3.clearance3_at_least`, which
+answers as the certified clearance would; :func:`kappa_mask` for curvature
+and torsion; :func:`climb_mask` on the exact max climb angle; clearance and
+climb are taken per candidate in order of length, stopping at the first
+piece that passes).
 The chosen piece is rebuilt from its own poses (``from_poses`` with the
 same ``k0``, ``k1`` and ``angles``): the planner re-verifies the path it
 returns, so a rounding difference can never make it claim a bound.
@@ -26,8 +28,8 @@ from typing import Literal, Union
 import numpy as np
 
 from .._core import Pose3, SpatialPHQuintic, spatial_poses_batch
-from ..obstacles3 import Obstacle3, clearance3_matrix
-from ..planning.verify import clear_mask, climb_mask, kappa_mask
+from ..obstacles3 import Obstacle3, clearance3_at_least
+from ..planning.verify import CLEAR_RTOL, climb_mask, kappa_mask
 from .result import Bounds3
 
 __all__ = ["K_GRID", "Angles", "Piece", "best_pieces", "rebuild"]
@@ -63,6 +65,13 @@ def _rows(pairs: Sequence[tuple[Pose3, Pose3]]) -> tuple[np.ndarray, np.ndarray,
     return a, chord, starts, goals
 
 
+def _clear_threshold(d_safe: float) -> float:
+    """The clearance (m) a piece needs besides being ``> 0``: the rule of
+    :func:`phfast.planning.verify.clear_mask` with scale 1 m (its strictest
+    tolerance), ``d_safe - CLEAR_RTOL x 1 m``."""
+    return d_safe - CLEAR_RTOL * 1.0
+
+
 def best_pieces(
     pairs: Sequence[tuple[Pose3, Pose3]],
     obstacles: Sequence[Obstacle3],
@@ -72,7 +81,14 @@ def best_pieces(
 ) -> list[Piece | None]:
     """For each pose pair, the shortest piece over ``grid`` x ``grid`` that
     obeys every bound (None when none does). Pairs whose positions are
-    closer than 1e-9 of the scene's scale get None (no zero-length pieces)."""
+    closer than 1e-9 of the scene's scale get None (no zero-length pieces).
+
+    The cheap bounds (exact length, max curvature and torsion) come first for
+    every grid point in batch; then, in rounds, each open pair's next
+    candidate in order of length is decided against the obstacles in one
+    :func:`clearance3_at_least` call and, when clear, its climb angle checked:
+    the first that passes is the pair's piece (lengths are exact, so it is
+    the shortest), and longer candidates are never measured."""
     n = len(pairs)
     if n == 0:
         return []
@@ -86,7 +102,7 @@ def best_pieces(
     a, chord, starts, goals = a[idx], chord[idx], starts[idx], goals[idx]
     combos = [(f0, f1) for f0 in grid for f1 in grid]
     lengths = np.empty((len(combos), len(idx)))
-    feasible = np.empty((len(combos), len(idx)), bool)
+    cheap = np.empty((len(combos), len(idx)), bool)
     batches = []
     for j, (f0, f1) in enumerate(combos):
         batch = spatial_poses_batch(starts, goals, k0=f0, k1=f1, angles=angles)
@@ -95,24 +111,28 @@ def best_pieces(
         ok = kappa_mask(batch.max_curvature / chord, bounds.kappa_max)
         if bounds.tau_max is not None:
             ok &= kappa_mask(batch.max_torsion / chord, bounds.tau_max)
-        if obstacles:
-            cps = batch.control_points * chord[:, None, None] + a[:, None, :]
-            clearance = clearance3_matrix(cps, list(obstacles), cutoff=bounds.d_safe).min(axis=1)
-            ok &= clear_mask(clearance, bounds.d_safe, 1.0)  # scale 1 m: the strictest tolerance of the rule
-        feasible[j] = ok
-    masked = np.where(feasible, lengths, np.inf)
-    order = np.argsort(masked, axis=0, kind="stable")
-    for col, row in enumerate(idx):
-        for j in order[:, col]:
-            if not math.isfinite(masked[j, col]):
-                break
+        cheap[j] = ok
+    order = np.argsort(np.where(cheap, lengths, np.inf), axis=0, kind="stable")  # (combos, pairs)
+    counts = cheap.sum(axis=0)  # the cheap-feasible candidates of each pair come first in its order
+    cps = (np.stack([b.control_points for b in batches]) * chord[None, :, None, None] + a[None, :, None, :]
+           if obstacles else None)
+    threshold = _clear_threshold(bounds.d_safe)
+    open_cols = counts > 0
+    for rank in range(len(combos)):
+        cols = np.flatnonzero(open_cols & (counts > rank))
+        if cols.size == 0:
+            break
+        rows = order[rank, cols]
+        clear = (clearance3_at_least(cps[rows, cols], list(obstacles), threshold) if cps is not None
+                 else np.ones(cols.size, bool))
+        for j, col in zip(rows[clear].tolist(), cols[clear].tolist()):
             if bounds.gamma_max is not None:
                 climb = batches[j][col].max_climb_angle
                 if not climb_mask(np.array([climb]), bounds.gamma_max)[0]:
                     continue
             f0, f1 = combos[j]
-            out[row] = Piece(f0 * chord[col], f1 * chord[col], float(masked[j, col]))
-            break
+            out[int(idx[col])] = Piece(f0 * chord[col], f1 * chord[col], float(lengths[j, col]))
+            open_cols[col] = False
     return out
 
 

@@ -42,6 +42,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shapes3::clearance3, m)?)?;
     m.add_function(wrap_pyfunction!(shapes3::clearance3_lower_bound, m)?)?;
     m.add_function(wrap_pyfunction!(shapes3::clearance3_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(shapes3::clearance3_at_least, m)?)?;
     m.add_function(wrap_pyfunction!(spline::ph_spline, m)?)?;
     m.add_class::<results::PyClearance>()?;
     m.add_class::<results::PySeparation>()?;

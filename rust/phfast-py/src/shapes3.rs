@@ -282,3 +282,23 @@ pub fn clearance3_matrix<'py>(
         py.detach(|| guarded(|| o3::clearance3_matrix(&cs, &ss, cutoff).iter().map(|c| c.distance).collect()))?;
     PyArray1::from_vec(py, d).reshape([n, k])
 }
+
+/// For every curve (``control_points`` ``(N, 6, 3)``, m), whether its
+/// clearance from every shape is ``> 0`` and ``>= threshold`` (m, finite):
+/// an ``(N,)`` bool array, the answer :func:`clearance3`'s distance gives
+/// (the boxes first, then a branch and bound that stops as soon as its
+/// certified bounds settle it; the exact search only within the tolerance
+/// of ``threshold``). The GIL is released.
+#[pyfunction]
+pub fn clearance3_at_least<'py>(
+    py: Python<'py>,
+    control_points: &Bound<'py, PyAny>,
+    shapes: &Bound<'py, PyAny>,
+    threshold: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    let cs = curves(control_points, "control_points", true)?;
+    let ss = extract_list(shapes, "shapes")?;
+    let t = convert::real(threshold, "threshold")?;
+    let ok = py.detach(|| guarded(|| o3::clearance3_at_least_batch(&cs, &ss, t)))?;
+    Ok(PyArray1::from_vec(py, ok))
+}

@@ -4,7 +4,7 @@
 //! result is bit-identical whatever the number of threads; rows go to rayon
 //! tasks above a work estimate, as the planar `clearance_matrix`.
 
-use super::{clearance3, curve_box, Clearance3, Curve3, Shape3, P3};
+use super::{clearance3, clearance3_at_least, curve_box, Clearance3, Curve3, Shape3, P3};
 use rayon::prelude::*;
 
 /// Estimated cost (ns, one thread) of one certified pair.
@@ -47,4 +47,21 @@ pub fn clearance3_matrix(curves: &[Curve3], shapes: &[Shape3], cutoff: Option<f6
         out.par_chunks_mut(k).with_min_len(chunk).enumerate().for_each(|(i, r)| row(i, r));
     }
     out
+}
+
+/// Estimated cost (ns, one thread) of one decision (most end at the boxes
+/// or the first bound).
+const DECISION_NS: f64 = 5_000.0;
+
+/// For every curve, whether it is clear of every obstacle by `threshold`
+/// (m): [`clearance3_at_least`] for each obstacle, stopping at the first
+/// that fails. Each curve on its own, so the same on any thread count.
+pub fn clearance3_at_least_batch(curves: &[Curve3], shapes: &[Shape3], threshold: f64) -> Vec<bool> {
+    let one = |cp: &Curve3| shapes.iter().all(|s| clearance3_at_least(cp, s, threshold));
+    let per_curve = shapes.len().max(1) as f64 * DECISION_NS;
+    if (curves.len() as f64) * per_curve < PARALLEL_WORK_NS {
+        return curves.iter().map(one).collect();
+    }
+    let chunk = (0.25 * PARALLEL_WORK_NS / per_curve).ceil().max(1.0) as usize;
+    curves.par_iter().with_min_len(chunk).map(one).collect()
 }

@@ -21,7 +21,7 @@ mod prism;
 mod search;
 mod sphere;
 
-pub use batch::clearance3_matrix;
+pub use batch::{clearance3_at_least_batch, clearance3_matrix};
 
 use crate::error::{check_finite, invalid, PhResult};
 use crate::geometry::PolygonShape;
@@ -241,6 +241,46 @@ pub fn clearance3(cp: &Curve3, shape: &Shape3) -> Clearance3 {
         _ => search::clearance(&frame),
     };
     frame.to_world(cp, found)
+}
+
+/// Whether [`clearance3`]'s distance is `> 0` and `>= threshold` (m),
+/// decided without computing it to the tolerance: the bounding boxes
+/// first (control points against the obstacle's box, rounded down), then
+/// the branch and bound's decision ([`search::decide`]), which stops as
+/// soon as its certified bounds settle the question; when the true minimum
+/// lies within the tolerance of `threshold` (the bounds cannot settle it),
+/// [`clearance3`] itself decides. So the answer is the one the exact
+/// clearance gives, up to an exhausted search budget (when either answers
+/// from its lower bound). A NaN or `+inf` threshold is never met; `-inf`
+/// is met by every curve that does not touch the obstacle.
+pub fn clearance3_at_least(cp: &Curve3, shape: &Shape3, threshold: f64) -> bool {
+    if threshold.is_nan() || threshold == f64::INFINITY {
+        return false;
+    }
+    let need = threshold.max(f64::MIN_POSITIVE);
+    if box_gap(&curve_box(cp), &shape.aabb()) >= need {
+        return true;
+    }
+    let frame = local::Local::new(shape, cp);
+    match search::decide(&frame, threshold / frame.scale) {
+        search::Verdict::Clear => true,
+        search::Verdict::Blocked => false,
+        search::Verdict::Unsure => {
+            let c = clearance3(cp, shape);
+            c.distance > 0.0 && c.distance >= threshold
+        }
+    }
+}
+
+/// Distance (m) between two boxes `(min, max)`, rounded down: below the
+/// distance of anything inside one to anything inside the other.
+pub(crate) fn box_gap(a: &(P3, P3), b: &(P3, P3)) -> f64 {
+    let gap = |k: usize| (b.0[k] - a.1[k]).max(a.0[k] - b.1[k]).max(0.0);
+    let d = (gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)).sqrt();
+    // The boxes' corners are rounded (a rounding or a yaw added to the
+    // coordinates): a few ulps of the largest coordinate, taken off.
+    let size = [a.0, a.1, b.0, b.1].iter().flat_map(|p| p.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+    (d * (1.0 - 8.0 * f64::EPSILON) - 16.0 * f64::EPSILON * size).max(0.0)
 }
 
 /// [`clearance3`] by the branch and bound for every shape (a sphere too):

@@ -145,6 +145,66 @@ pub(crate) fn first_entry(f: &Local) -> Found {
     Found { distance: 0.0, t: 1.0, intersects: true }
 }
 
+/// The answer of [`decide`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// Every piece's certified lower bound is `> 0` and `>= threshold`.
+    Clear,
+    /// A curve point is inside, or closer than `threshold - tol`: the
+    /// certified clearance (never more than `tol` above the true minimum)
+    /// is below `threshold`.
+    Blocked,
+    /// The true minimum is within the tolerance of `threshold` (or the
+    /// budget ran out): only the exact search can tell.
+    Unsure,
+}
+
+/// Whether the curve's clearance (local units) is `> 0` and `>= threshold`,
+/// decided from the same bounds as [`clearance`]: best first, stopping at
+/// the first point closer than `threshold - tol` (Blocked), or once every
+/// piece left is bounded by `max(threshold, MIN_POSITIVE)` (Clear). Pieces
+/// already bounded so are dropped; when the least bound comes within the
+/// tolerance of the least measured distance the exact search would stop
+/// with a value in that band, so the answer is Unsure.
+pub(crate) fn decide(f: &Local, threshold: f64) -> Verdict {
+    let need = threshold.max(f64::MIN_POSITIVE);
+    let below = threshold - f.tol;
+    let blocked = |d: f64| d == 0.0 || d < below;
+    let cp = &f.cp;
+    let (d0, d1) = (f.point_distance(&cp[0]), f.point_distance(&cp[5]));
+    if blocked(d0) || blocked(d1) {
+        return Verdict::Blocked;
+    }
+    let mut upper = d0.min(d1);
+    let lb = f.lower_bound(cp, need);
+    if lb >= need {
+        return Verdict::Clear;
+    }
+    let mut heap = BinaryHeap::new();
+    heap.push(Node { lb, t0: 0.0, depth: 0, cp: *cp });
+    let mut nodes = 0;
+    while let Some(node) = heap.pop() {
+        if node.lb >= upper - f.tol || nodes >= MAX_NODES || node.depth + 1 >= MAX_DEPTH {
+            return Verdict::Unsure;
+        }
+        nodes += 1;
+        let (l, r) = halves(&node.cp);
+        let dm = f.point_distance(&l[5]);
+        if blocked(dm) {
+            return Verdict::Blocked;
+        }
+        upper = upper.min(dm);
+        let tm = node.t0 + 0.5f64.powi(node.depth as i32 + 1);
+        for (piece, t0) in [(l, node.t0), (r, tm)] {
+            let lb = f.lower_bound(&piece, need).max(node.lb);
+            if lb < need {
+                heap.push(Node { lb, t0, depth: node.depth + 1, cp: piece });
+            }
+        }
+    }
+    Verdict::Clear
+}
+
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
