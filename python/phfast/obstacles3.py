@@ -38,6 +38,7 @@ __all__ = [
     "clearance3_lower_bound",
     "clearance3_matrix",
     "clearance3_at_least",
+    "core_shapes",
 ]
 
 Clearance3 = _core.Clearance3
@@ -238,6 +239,12 @@ def clearance3_lower_bound(curve: Any, obstacle: Obstacle3) -> float:
     return _core.clearance3_lower_bound(_control_points(curve, "curve"), _as_obstacle3(obstacle, "obstacle"))
 
 
+def core_shapes(obstacles: Sequence[Obstacle3]) -> list[_core.Shape3]:
+    """The core shapes of ``obstacles`` (TypeError naming the entry), for a
+    caller that makes many core queries on the same scene."""
+    return [_as_obstacle3(o, f"obstacles[{i}]") for i, o in enumerate(obstacles)]
+
+
 def _curves_and_shapes(curves: Any, obstacles: Sequence[Obstacle3]) -> tuple[np.ndarray, list[_core.Shape3]]:
     """``(N, 6, 3)`` control points (m) and the core shapes, checked."""
     cp = getattr(curves, "control_points", None)
@@ -250,7 +257,7 @@ def _curves_and_shapes(curves: Any, obstacles: Sequence[Obstacle3]) -> tuple[np.
         items = list(obstacles)
     except TypeError:
         raise TypeError(f"obstacles must be a sequence of 3-D obstacles, got {args.describe(obstacles)}") from None
-    return arr, [_as_obstacle3(o, f"obstacles[{i}]") for i, o in enumerate(items)]
+    return arr, core_shapes(items)
 
 
 def clearance3_matrix(curves: Any, obstacles: Sequence[Obstacle3], cutoff: float | None = None) -> np.ndarray:

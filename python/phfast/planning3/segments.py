@@ -27,8 +27,8 @@ from typing import Literal, Union
 
 import numpy as np
 
-from .._core import Pose3, SpatialPHQuintic, spatial_poses_batch
-from ..obstacles3 import Obstacle3, clearance3_at_least
+from .._core import Pose3, SpatialPHQuintic, clearance3_at_least, spatial_poses_batch
+from ..obstacles3 import Obstacle3, core_shapes
 from ..planning.verify import CLEAR_RTOL, climb_mask, kappa_mask
 from .result import Bounds3
 
@@ -86,7 +86,7 @@ def best_pieces(
     The cheap bounds (exact length, max curvature and torsion) come first for
     every grid point in batch; then, in rounds, each open pair's next
     candidate in order of length is decided against the obstacles in one
-    :func:`clearance3_at_least` call and, when clear, its climb angle checked:
+    :func:`~phfast.obstacles3.clearance3_at_least` call and, when clear, its climb angle checked:
     the first that passes is the pair's piece (lengths are exact, so it is
     the shortest), and longer candidates are never measured."""
     n = len(pairs)
@@ -116,6 +116,7 @@ def best_pieces(
     counts = cheap.sum(axis=0)  # the cheap-feasible candidates of each pair come first in its order
     cps = (np.stack([b.control_points for b in batches]) * chord[None, :, None, None] + a[None, :, None, :]
            if obstacles else None)
+    shapes = core_shapes(obstacles)
     threshold = _clear_threshold(bounds.d_safe)
     open_cols = counts > 0
     for rank in range(len(combos)):
@@ -123,7 +124,8 @@ def best_pieces(
         if cols.size == 0:
             break
         rows = order[rank, cols]
-        clear = (clearance3_at_least(cps[rows, cols], list(obstacles), threshold) if cps is not None
+        # The core checks the control points (finite, in range) itself.
+        clear = (clearance3_at_least(cps[rows, cols], shapes, threshold) if cps is not None
                  else np.ones(cols.size, bool))
         for j, col in zip(rows[clear].tolist(), cols[clear].tolist()):
             if bounds.gamma_max is not None:

@@ -7,8 +7,10 @@
 use super::{clearance3, clearance3_at_least, curve_box, Clearance3, Curve3, Shape3, P3};
 use rayon::prelude::*;
 
-/// Estimated cost (ns, one thread) of one certified pair.
-const PAIR_NS: f64 = 100_000.0;
+/// Estimated cost (ns, one thread) of one certified pair (20-35 us measured
+/// on the planner's pieces against a prism: a path of a few pieces stays on
+/// the calling thread, where waking the pool would cost more than it saves).
+const PAIR_NS: f64 = 30_000.0;
 /// Work (ns) above which the rows run in parallel.
 const PARALLEL_WORK_NS: f64 = 200_000.0;
 

@@ -221,7 +221,11 @@ impl Shape3 {
 pub fn check_curve(cp: &Curve3) -> PhResult<()> {
     for (i, p) in cp.iter().enumerate() {
         for (j, v) in p.iter().enumerate() {
-            finite_coord(&format!("control_points[{i}][{j}]"), *v)?;
+            // The entry's name is written only for a bad value (a batch of
+            // planner pieces checks millions of good ones).
+            if !(v.abs() <= MAX_COORD) {
+                finite_coord(&format!("control_points[{i}][{j}]"), *v)?;
+            }
         }
     }
     Ok(())

@@ -159,6 +159,9 @@ pub(crate) enum Verdict {
     Unsure,
 }
 
+/// Parameters [`decide`] measures first.
+const PROBES: [f64; 3] = [0.5, 0.25, 0.75];
+
 /// Whether the curve's clearance (local units) is `> 0` and `>= threshold`,
 /// decided from the same bounds as [`clearance`]: best first, stopping at
 /// the first point closer than `threshold - tol` (Blocked), or once every
@@ -176,6 +179,16 @@ pub(crate) fn decide(f: &Local, threshold: f64) -> Verdict {
         return Verdict::Blocked;
     }
     let mut upper = d0.min(d1);
+    // A few curve points before any bound: a blocked curve (most of the
+    // planner's rejects cross or graze the obstacle) is usually caught by
+    // one of them, at a fraction of a bound's cost.
+    for t in PROBES {
+        let d = f.point_distance(&super::curve_point(cp, t));
+        if blocked(d) {
+            return Verdict::Blocked;
+        }
+        upper = upper.min(d);
+    }
     let lb = f.lower_bound(cp, need);
     if lb >= need {
         return Verdict::Clear;

@@ -326,3 +326,38 @@ fn hostile_shapes_are_refused_naming_the_field() {
     cp[4][2] = f64::NAN;
     assert!(matches!(check_curve(&cp), Err(crate::PhError::InvalidInput(m)) if m.contains("control_points[4][2]")));
 }
+
+#[test]
+fn decision_is_the_exact_clearance_rule_at_three_scales() {
+    // Thresholds far off, 1e-6 of the scale off, exactly at the certified
+    // distance and one ulp above it (only the exact fallback tells those).
+    let mut rnd = lcg(21);
+    for (s, o) in [(1.0, [0.0, 0.0, 0.0]), (1e-6, [1e-6, -2e-6, 5e-7]), (1e5, [3e5, -1e5, 2e4])] {
+        let (mut clear, mut blocked) = (0, 0);
+        for (k, (shape, _)) in shapes_at(s, o).iter().enumerate() {
+            for n in 0..30 {
+                let cp = random_curve(&mut rnd, [o[0] + s, o[1] + s, o[2]], 4.0 * s);
+                let c = clearance3(&cp, shape).distance;
+                let d = 1e-6 * s.max(c);
+                for t in [c - 0.5 * s, c - d, c, c.next_up(), c + d, c + 0.5 * s, 0.0, -s, f64::NEG_INFINITY] {
+                    let got = clearance3_at_least(&cp, shape, t);
+                    assert_eq!(got, c > 0.0 && c >= t, "scale {s} shape {k} curve {n}: c {c}, threshold {t}");
+                    if got {
+                        clear += 1;
+                    } else {
+                        blocked += 1;
+                    }
+                }
+            }
+        }
+        assert!(clear > 100 && blocked > 100, "scale {s}: {clear} clear, {blocked} blocked");
+    }
+    let line = [[-3.0, 0.0, 1.0], [-1.8, 0.0, 1.0], [-0.6, 0.0, 1.0], [0.6, 0.0, 1.0], [1.8, 0.0, 1.0], [3.0, 0.0, 1.0]];
+    let ball = Shape3::sphere([0.0, 0.0, 0.0], 1.0).unwrap();
+    assert!(!clearance3_at_least(&line, &ball, f64::NAN) && !clearance3_at_least(&line, &ball, f64::INFINITY));
+    let curves: Vec<Curve3> = (0..50).map(|_| random_curve(&mut rnd, [1.0, 1.0, 0.0], 4.0)).collect();
+    let shapes: Vec<Shape3> = shapes_at(1.0, [0.0; 3]).into_iter().map(|(s, _)| s).collect();
+    let m = clearance3_matrix(&curves, &shapes, None);
+    let want: Vec<bool> = m.chunks(shapes.len()).map(|r| r.iter().all(|c| c.distance > 0.0 && c.distance >= 0.5)).collect();
+    assert_eq!(clearance3_at_least_batch(&curves, &shapes, 0.5), want);
+}
