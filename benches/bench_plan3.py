@@ -26,6 +26,8 @@ import phfast
 from phfast import Pose3, Prism, SpatialPHQuintic, plan3, spatial_poses_batch
 
 ANGLES = (0.0, 0.0)
+#: The plan's length (m) before the clearance decision query (main at 61453c1): it must not grow.
+PLAN_LENGTH = 61.24841449448061
 
 
 def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -138,6 +140,8 @@ def main() -> None:
     s, g = Pose3(0, 0, 10, 0, 0), Pose3(60, 0, 12, 0, 0)
     wall = Prism([(25, -8), (35, -8), (35, 8), (25, 8)], 0, 15)
     t_plan = median_time(lambda: plan3(s, g, [wall], 0.2, 1.0, gamma_max=0.5), 20)
+    r = plan3(s, g, [wall], 0.2, 1.0, gamma_max=0.5)
+    assert r.feasible and r.length <= PLAN_LENGTH * (1 + 1e-12), f"the plan grew: {r.length!r} m > {PLAN_LENGTH!r} m"
     print(f"phfast {phfast.__version__ if hasattr(phfast, '__version__') else ''}; numpy reference max relative "
           f"control-point difference {err:.2g}")
     print("| item | phfast | numpy (sampled maxima) | ratio |\n|---|---:|---:|---:|")
@@ -145,7 +149,7 @@ def main() -> None:
           f"{t_one_np * 1e6:.1f} µs | {t_one_np / t_one:.1f}x |")
     print(f"| batch of {a.n}: same metrics | {t_batch / a.n * 1e6:.2f} µs/curve | {t_batch_np / a.n * 1e6:.2f} "
           f"µs/curve | {t_batch_np / t_batch:.1f}x |")
-    print(f"| plan3, one prism (over it) | {t_plan * 1e3:.1f} ms | - | |")
+    print(f"| plan3, one prism (over it), {r.length:.4f} m | {t_plan * 1e3:.2f} ms | - | |")
 
 
 if __name__ == "__main__":

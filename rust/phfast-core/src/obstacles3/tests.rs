@@ -352,12 +352,14 @@ fn decision_is_the_exact_clearance_rule_at_three_scales() {
         }
         assert!(clear > 100 && blocked > 100, "scale {s}: {clear} clear, {blocked} blocked");
     }
-    let line = [[-3.0, 0.0, 1.0], [-1.8, 0.0, 1.0], [-0.6, 0.0, 1.0], [0.6, 0.0, 1.0], [1.8, 0.0, 1.0], [3.0, 0.0, 1.0]];
+    let line =
+        [[-3.0, 0.0, 1.0], [-1.8, 0.0, 1.0], [-0.6, 0.0, 1.0], [0.6, 0.0, 1.0], [1.8, 0.0, 1.0], [3.0, 0.0, 1.0]];
     let ball = Shape3::sphere([0.0, 0.0, 0.0], 1.0).unwrap();
     assert!(!clearance3_at_least(&line, &ball, f64::NAN) && !clearance3_at_least(&line, &ball, f64::INFINITY));
     let curves: Vec<Curve3> = (0..50).map(|_| random_curve(&mut rnd, [1.0, 1.0, 0.0], 4.0)).collect();
     let shapes: Vec<Shape3> = shapes_at(1.0, [0.0; 3]).into_iter().map(|(s, _)| s).collect();
     let m = clearance3_matrix(&curves, &shapes, None);
-    let want: Vec<bool> = m.chunks(shapes.len()).map(|r| r.iter().all(|c| c.distance > 0.0 && c.distance >= 0.5)).collect();
+    let want: Vec<bool> =
+        m.chunks(shapes.len()).map(|r| r.iter().all(|c| c.distance > 0.0 && c.distance >= 0.5)).collect();
     assert_eq!(clearance3_at_least_batch(&curves, &shapes, 0.5), want);
 }
