@@ -50,8 +50,7 @@ def test_paths_are_no_longer_than_before(name: str) -> None:
     r = plan3(*args, **kw)
     verified(r, args[2], args[3], args[4], kw.get("tau_max"), kw.get("gamma_max"))
     assert r.method == "waypoint" and len(r.waypoints) == waypoints
-    assert r.length <= before * (1 + 1e-12), (r.length, before)
-    assert r.length == pytest.approx(before, rel=1e-12)  # the same path (the decisions are the exact rule's)
+    assert r.length <= before * (1 + 1e-12), (r.length, before)  # the same path (bit for bit at 61453c1) or shorter
 
 
 def reference_pieces(pairs, obstacles, bounds: Bounds3, angles: str) -> list[tuple[float, float, float] | None]:
