@@ -6,7 +6,7 @@ use crate::errors::{core, guarded, invalid_input};
 use crate::spatial_args::{self as args, block_out, scalar_out};
 use numpy::{PyArray1, PyArrayMethods};
 use phfast_core::spatial::frames::{frame, FrameKind};
-use phfast_core::spatial::{from_poses3, hermite3, Pose3, Quat, Shape, SpatialPH};
+use phfast_core::spatial::{from_poses3, hermite3, Pose3, Shape, SpatialPH};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::hash::{Hash, Hasher};
@@ -187,15 +187,6 @@ impl PySpatialQuintic {
     }
 }
 
-fn quats(obj: &Bound<'_, PyAny>) -> PyResult<[Quat; 3]> {
-    let a = convert::array(obj, "a")?;
-    let v = a.as_array();
-    if v.shape() != [3, 4] {
-        return Err(invalid_input(format!("a must have shape (3, 4) (rows w, x, y, z), got {:?}", v.shape())));
-    }
-    Ok([0, 1, 2].map(|k| Quat::new(v[[k, 0]], v[[k, 1]], v[[k, 2]], v[[k, 3]])))
-}
-
 #[pymethods]
 impl PySpatialQuintic {
     /// The curve of start point ``p0`` (m) and generator coefficients ``a``
@@ -203,8 +194,23 @@ impl PySpatialQuintic {
     #[new]
     fn new(p0: &Bound<'_, PyAny>, a: &Bound<'_, PyAny>) -> PyResult<Self> {
         let p0 = args::vec3(p0, "p0")?;
-        let a = quats(a)?;
+        let a = args::quats(a, "a")?;
         core(|| SpatialPH::new(p0, a)).map(|c| PySpatialQuintic::wrap(c, None))
+    }
+
+    /// The curve of ``p0`` and ``a`` (as the constructor, checked the same
+    /// way) built with the free ``angles`` ``(phi0, phi2)`` (rad) or None:
+    /// what a pickle holds.
+    #[staticmethod]
+    #[pyo3(signature = (p0, a, angles = None))]
+    fn _from_parts(p0: &Bound<'_, PyAny>, a: &Bound<'_, PyAny>, angles: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let angles = match angles {
+            Some(x) => args::free_angles(x, "angles")?,
+            None => None,
+        };
+        let p0 = args::vec3(p0, "p0")?;
+        let a = args::quats(a, "a")?;
+        core(|| SpatialPH::new(p0, a)).map(|c| PySpatialQuintic::wrap(c, angles))
     }
 
     /// The interpolant from pose ``start`` to pose ``goal`` (``Pose3`` or
@@ -398,14 +404,17 @@ impl PySpatialQuintic {
         let p = self.curve.p0;
         format!("SpatialPHQuintic(p0=({:?}, {:?}, {:?}), length={:?})", p[0], p[1], p[2], self.curve.length())
     }
+    /// Pickles as ``_from_parts(p0, a, angles)``: the start point, the
+    /// generator and the free angles, to the bit (metrics recomputed).
+    #[allow(clippy::type_complexity)]
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>, Bound<'py, PyAny>))> {
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>, Bound<'py, PyAny>, Option<(f64, f64)>))> {
         let py = slf.py();
         let c = slf.get().curve;
         let p0 = PyArray1::from_vec(py, c.p0.to_vec()).into_any();
         let a =
             PyArray1::from_vec(py, c.a.iter().flat_map(|q| [q.w, q.x, q.y, q.z]).collect()).reshape([3, 4])?.into_any();
-        Ok((slf.get_type().into_any(), (p0, a)))
+        Ok((slf.get_type().getattr(pyo3::intern!(py, "_from_parts"))?, (p0, a, slf.get().angles)))
     }
 }

@@ -5,7 +5,7 @@ use crate::convert;
 use crate::errors::{invalid_input, type_error};
 use crate::spatial::PyPose3;
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
-use phfast_core::spatial::{Angles, Pose3};
+use phfast_core::spatial::{Angles, Pose3, Quat};
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyString, PyTuple};
 
@@ -71,6 +71,39 @@ pub fn angles(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Angles> {
         return Ok(Angles::Fixed(a, b));
     }
     Err(type_error("angles must be 'cubic', 'energy', 'equal' or a tuple (phi0, phi2) of radians"))
+}
+
+/// The generator coefficients `a` ((3, 4), rows `(w, x, y, z)`), finite;
+/// errors name `name`.
+pub fn quats(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[Quat; 3]> {
+    let a = convert::array(obj, name)?;
+    let v = a.as_array();
+    if v.shape() != [3, 4] {
+        return Err(invalid_input(format!("{name} must have shape (3, 4) (rows w, x, y, z), got {:?}", v.shape())));
+    }
+    if let Some(((k, j), x)) = v.indexed_iter().map(|(ix, x)| ((ix[0], ix[1]), *x)).find(|(_, x)| !x.is_finite()) {
+        return Err(invalid_input(format!("{name}[{k}, {j}] must be finite, got {x}")));
+    }
+    Ok([0, 1, 2].map(|k| Quat::new(v[[k, 0]], v[[k, 1]], v[[k, 2]], v[[k, 3]])))
+}
+
+/// The free angles `(phi0, phi2)` (rad) of a pickled curve: None or two
+/// finite reals; errors name `name`.
+pub fn free_angles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<(f64, f64)>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    let t = obj.cast::<PyTuple>().map_err(|_| type_error(format!("{name} must be None or a tuple (phi0, phi2)")))?;
+    if t.len() != 2 {
+        return Err(invalid_input(format!("{name} must hold two angles (phi0, phi2), got {}", t.len())));
+    }
+    let (a, b) = (convert::real(&t.get_item(0)?, &format!("{name}[0]"))?, convert::real(&t.get_item(1)?, &format!("{name}[1]"))?);
+    for (k, v) in [(0, a), (1, b)] {
+        if !v.is_finite() {
+            return Err(invalid_input(format!("{name}[{k}] must be finite, got {v}")));
+        }
+    }
+    Ok(Some((a, b)))
 }
 
 /// A scalar or an array of reals: the values in C order and the shape

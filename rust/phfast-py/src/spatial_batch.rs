@@ -6,9 +6,10 @@ use crate::errors::{core, guarded, invalid_input, type_error};
 use crate::spatial::{pose_at, PySpatialQuintic};
 use crate::spatial_args::{self as args, block_out, scalar_out};
 use numpy::PyArray1;
-use phfast_core::spatial::batch::{spatial_poses_batch_rows as core_rows, SpatialRow};
+use phfast_core::batch::{map_indexed_with, PARALLEL_THRESHOLD};
+use phfast_core::spatial::batch::{row_of, spatial_poses_batch_rows as core_rows, SpatialRow};
 use phfast_core::spatial::Angles;
-use phfast_core::spatial::{from_poses3, Shape, SpatialPH};
+use phfast_core::spatial::{from_poses3, Quat, Shape, SpatialPH};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
@@ -72,6 +73,75 @@ impl PySpatialBatch {
         let i = convert::index(i, "index", self.rows.len())?;
         let r = &self.rows[i];
         Ok(PySpatialQuintic::wrap(r.curve, Some(r.angles)))
+    }
+
+    /// The batch of the curves with start points ``p0`` ``(N, 3)`` (m),
+    /// generators ``a`` ``(N, 3, 4)`` (rows ``(w, x, y, z)``) and free
+    /// angles ``angles`` ``(N, 2)`` (rad), each row checked as
+    /// ``SpatialPHQuintic(p0[i], a[i])``; the metrics are recomputed, to
+    /// the bits ``spatial_poses_batch`` gives (what a pickle holds).
+    #[staticmethod]
+    fn _from_curves(
+        py: Python<'_>,
+        p0: &Bound<'_, PyAny>,
+        a: &Bound<'_, PyAny>,
+        angles: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let starts = convert::rows::<3>(p0, "p0")?;
+        let angles = convert::rows::<2>(angles, "angles")?;
+        let arr = convert::array(a, "a")?;
+        let shape = arr.as_array().shape().to_vec();
+        if shape.len() != 3 || shape[1..] != [3, 4] {
+            return Err(invalid_input(format!("a must have shape (N, 3, 4) (rows w, x, y, z), got {shape:?}")));
+        }
+        let n = starts.len();
+        if shape[0] != n || angles.len() != n {
+            return Err(invalid_input(format!(
+                "p0, a and angles must have the same number of rows, got {n}, {} and {}",
+                shape[0],
+                angles.len()
+            )));
+        }
+        let flat = convert::c_order(&arr, "a")?;
+        let mut curves = crate::limits::with_capacity::<SpatialPH>("a", n)?;
+        for (i, g) in flat.chunks_exact(12).enumerate() {
+            if let Some((j, x)) = g.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(invalid_input(format!("a[{i}, {}, {}] must be finite, got {x}", j / 4, j % 4)));
+            }
+            let q = [0, 1, 2].map(|k| Quat::new(g[4 * k], g[4 * k + 1], g[4 * k + 2], g[4 * k + 3]));
+            let c = SpatialPH::new(starts[i], q).map_err(|phfast_core::PhError::InvalidInput(m)| {
+                invalid_input(format!("row {i} (p0[{i}], a[{i}]): {m}"))
+            })?;
+            curves.push(c);
+        }
+        let rows = py.detach(|| {
+            guarded(|| {
+                map_indexed_with(n, PARALLEL_THRESHOLD, 8, |i| {
+                    row_of(curves[i], (angles[i][0], angles[i][1]))
+                })
+            })
+        })?;
+        Ok(PySpatialBatch { rows })
+    }
+
+    /// Pickles as ``_from_curves(p0, a, angles)``: the curves and their
+    /// free angles to the bit (the metrics are recomputed, to the same bits).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>))> {
+        let py = slf.py();
+        let rows = &slf.get().rows;
+        let n = rows.len();
+        let p0 = block_out(py, rows.iter().flat_map(|r| r.curve.p0).collect(), Some(vec![n]), &[3])?;
+        let a = block_out(
+            py,
+            rows.iter().flat_map(|r| r.curve.a.iter().flat_map(|q| [q.w, q.x, q.y, q.z]).collect::<Vec<_>>()).collect(),
+            Some(vec![n]),
+            &[3, 4],
+        )?;
+        let angles = block_out(py, rows.iter().flat_map(|r| [r.angles.0, r.angles.1]).collect(), Some(vec![n]), &[2])?;
+        Ok((slf.get_type().getattr(pyo3::intern!(py, "_from_curves"))?, (p0, a, angles)))
     }
 }
 
@@ -226,6 +296,12 @@ impl PySpatialPath {
     /// Exact equality of the segments.
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other.cast::<PySpatialPath>().map(|o| o.get().segs == self.segs).unwrap_or(false)
+    }
+    /// Pickles as its segments (``SpatialPHPath(segments)``: the joins are
+    /// checked again, the maxima recomputed to the same bits).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyList>,))> {
+        let segs = slf.get().segments(slf.py())?;
+        Ok((slf.get_type().into_any(), (segs,)))
     }
     /// Total arc length (m).
     #[getter]

@@ -41,14 +41,21 @@ pub fn spatial_row(
     let (a, b) = (pose(s, "starts", i)?, pose(g, "goals", i)?);
     let (curve, angles) = from_poses3(&a, &b, k0, k1, rule)
         .map_err(|PhError::InvalidInput(m)| PhError::InvalidInput(format!("row {i}: {m}")))?;
+    Ok(row_of(curve, angles))
+}
+
+/// The row of a curve built with the free `angles` (rad): its exact
+/// metrics, the same bits as [`spatial_row`] gives for it (unpickling a
+/// batch recomputes its rows with this).
+pub fn row_of(curve: SpatialPH, angles: (f64, f64)) -> SpatialRow {
     let shape = Shape::new(&curve);
-    Ok(SpatialRow {
+    SpatialRow {
         curve,
         angles,
         length: curve.length(),
         max_curvature: shape.max_curvature().0,
         max_torsion: shape.max_torsion().0,
-    })
+    }
 }
 
 /// All rows (`starts.len() == goals.len()` required); the first failing
