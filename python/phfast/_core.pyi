@@ -572,6 +572,9 @@ class SpatialPHQuintic:
         """Interpolant between poses; k0, k1 = |r'(0)|, |r'(1)| (m per unit t, default the chord)."""
     @staticmethod
     def hermite(p0: _Vec3, p5: _Vec3, d0: _Vec3, d1: _Vec3, angles: _Angles | None = None) -> SpatialPHQuintic: ...
+    @staticmethod
+    def _from_parts(p0: _Vec3, a: npt.ArrayLike, angles: tuple[float, float] | None = None) -> SpatialPHQuintic:
+        """The curve of (p0, a), checked as the constructor, with its free angles (rad): unpickling."""
     @property
     def p0(self) -> tuple[float, float, float]: ...
     @property
@@ -656,6 +659,10 @@ class SpatialQuinticBatch:
         """(N, 6, 3) (m)."""
     def __len__(self) -> int: ...
     def __getitem__(self, i: int) -> SpatialPHQuintic: ...
+    def __eq__(self, other: object) -> bool: ...
+    @staticmethod
+    def _from_curves(p0: npt.ArrayLike, a: npt.ArrayLike, angles: npt.ArrayLike) -> SpatialQuinticBatch:
+        """Rows p0 (N, 3) m, a (N, 3, 4), angles (N, 2) rad, each checked; metrics recomputed: unpickling."""
 
 def spatial_poses_batch(
     starts: npt.ArrayLike,
@@ -692,6 +699,7 @@ class SpatialPHPath:
     def start(self) -> Pose3: ...
     @property
     def end(self) -> Pose3: ...
+    def __eq__(self, other: object) -> bool: ...
 
 class Shape3:
     """Core 3-D obstacle behind phfast.Sphere / Cylinder / Prism / Box (m, rad)."""

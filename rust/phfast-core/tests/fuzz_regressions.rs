@@ -325,3 +325,74 @@ fn polygon_vertex_at_min_positive_overflows_parry_binning() {
     let e = Shape::polygon(v).unwrap_err().to_string();
     assert!(e.contains("self-intersecting"), "{e}");
 }
+
+// ---------------------------------------------------------------------------
+// The spatial targets (fuzz/fuzz_targets/spatial.rs, clearance3.rs).
+// ---------------------------------------------------------------------------
+
+use phfast_core::spatial::{Quat, Shape as Shape3d, SpatialPH};
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): a generator vanishing at t = 1 reads as regular"]
+fn a_stationary_end_point_is_singular() {
+    // The fuzz input: A(t) = A0 (1-t)^2, so the speed |A|^2 is exactly 0 at
+    // t = 1; `regular_speed` evaluates sigma(1) from the power form (1 - 4 +
+    // 6 - 4 + 1, rounded) instead of |A2|^2 = 0 and calls it regular.
+    let q = Quat::new(-49.0625, -35.125, 258048.01000976563, 0.0);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [q, Quat::default(), Quat::default()]).unwrap();
+    assert!(!Shape3d::new(&c).is_regular(), "speed at t = 1: {}", c.speed(1.0));
+    // What it does to a curve that twists: A2 = 0 gives a finite max |tau|
+    // (1.49e31 1/m), its reverse (A0 = 0) the documented +inf.
+    let c = SpatialPH::new(
+        [0.0; 3],
+        [Quat::new(1.0, 0.3, 0.2, 0.1), Quat::new(0.2, 1.0, 0.5, 0.3), Quat::default()],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    assert_eq!(fwd, back, "max |tau| {fwd:e} forwards, {back:e} reversed");
+    assert!(!Shape3d::new(&c).is_regular());
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
+fn climb_angle_near_vertical_loses_half_the_digits() {
+    // The fuzz input (a near-vertical start): max |gamma| is 1.5707963118937354
+    // forwards and pi/2 (the ratio rounded to 1) reversed, 1.5e-8 rad apart:
+    // an ulp of z'/sigma next to 1 is sqrt(2 eps) rad of asin.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [4.9375, -1.0, 30.0],
+        [
+            q(0.6571250845199127, -3.8447777304828024, 0.6571250845964121, 3.844777730930393),
+            q(-0.416929546838293, -4.101541750016751, 3.2387310093356163, 9.88124127912085),
+            q(3.421982748792161, -3.286062281290562, -2.02989086579038, -1.9492640082900494),
+        ],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!((fwd - back).abs() <= 1e-12, "max |gamma| {fwd} forwards, {back} reversed");
+}
+
+#[test]
+fn tangent_at_a_stationary_end_is_the_limit_direction() {
+    // The fuzz input: A(t) = A0 (1-t)^2, a straight, nearly horizontal line
+    // stopping at t = 1. The tangent there came from the power-form
+    // hodograph's derivatives, rounding noise: max |gamma| pi/2, reversed 1.2e-60.
+    let a0 = Quat::new(-7.586999999999998e-62, -0.0625, -0.0625, 0.0);
+    let c = SpatialPH::new([-8.625, -0.0625, 9.9375], [a0, Quat::default(), Quat::default()]).unwrap();
+    let d = a0.sandwich(0);
+    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    for t in [0.0, 0.5, 1.0] {
+        let u = c.tangent(t);
+        let err = (0..3).map(|k| (u[k] - d[k] / n).abs()).fold(0.0, f64::max);
+        assert!(err <= 1e-15, "tangent({t}) = {u:?}, the line's direction {:?}", d.map(|x| x / n));
+    }
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!(fwd < 1e-50 && back < 1e-50, "max |gamma| {fwd:e} forwards, {back:e} reversed (the line is level)");
+    // The same at t = 0, and where A' vanishes too (A = A2 t^2).
+    let r = SpatialPH::new([0.0; 3], [Quat::default(), Quat::default(), Quat::new(0.3, 0.2, -0.4, 1.0)]).unwrap();
+    let w = Quat::new(0.3, 0.2, -0.4, 1.0).sandwich(0);
+    let nw = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let u = r.tangent(0.0);
+    assert!((0..3).all(|k| (u[k] - w[k] / nw).abs() <= 1e-15), "{u:?} vs {w:?}");
+}

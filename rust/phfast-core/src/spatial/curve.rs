@@ -196,8 +196,23 @@ impl SpatialPH {
     }
 
     /// Unit tangent `r' / |r'|` at `t`; where the speed vanishes, the limit
-    /// along the next non-zero derivative.
+    /// along the next non-zero derivative. Where the generator is exactly 0
+    /// (an end with `A0 = 0` or `A2 = 0`), `A(u) ~ A^(m) (u - t)^m / m!`
+    /// gives `r'(u) ~ A^(m) i A^(m)* (u - t)^(2m)`: the limit from either
+    /// side is the direction of `A^(m) i A^(m)*` (the power-form hodograph's
+    /// derivatives there are rounding noise of the cancelling terms).
     pub fn tangent(&self, t: f64) -> V3 {
+        if self.a_at(t).norm_sqr() == 0.0 {
+            let s = 1.0 - t;
+            let [a0, a1, a2] = self.a;
+            for q in [(a1 - a0).scale(2.0 * s) + (a2 - a1).scale(2.0 * t), (a0 - a1.scale(2.0) + a2).scale(2.0)] {
+                let n = q.norm_sqr();
+                if n > 0.0 && n.is_finite() {
+                    let u = q.scale(1.0 / n.sqrt());
+                    return u.sandwich(0);
+                }
+            }
+        }
         for order in 1..=3 {
             let d = self.derivative(t, order);
             let n = super::quat::norm3(d);
