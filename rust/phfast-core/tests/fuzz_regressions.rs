@@ -396,3 +396,53 @@ fn tangent_at_a_stationary_end_is_the_limit_direction() {
     let u = r.tangent(0.0);
     assert!((0..3).all(|k| (u[k] - w[k] / nw).abs() <= 1e-15), "{u:?} vs {w:?}");
 }
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): torsion(t) of a straight line is rounding noise"]
+fn torsion_of_a_straight_line_is_zero() {
+    // The fuzz input: A(t) = A0 (1-t)^2 traces a straight line (r' is
+    // A0 i A0* times (1-t)^4). max_torsion says 0 (planar to round-off) but
+    // torsion(0.5) = 3.9e24 1/m: r' x r'' is rounding noise, not 0, and the
+    // ratio of two noises is returned.
+    let a0 = Quat::new(-49.0625, 1e-12, 41.8125, 7.9683e-320);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [a0, Quat::default(), Quat::default()]).unwrap();
+    let s = Shape3d::new(&c);
+    assert_eq!(s.max_torsion().0, 0.0);
+    for t in [0.0, 0.25, 0.5, 0.75] {
+        assert!(s.torsion(t).abs() <= 1e-9, "torsion({t}) = {:e} on a straight line", s.torsion(t));
+    }
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
+fn climb_angle_near_vertical_loses_half_the_digits_2() {
+    // The second fuzz input: pi/2 forwards, 1.5707962349379698 reversed
+    // (9.2e-8 rad): the hodograph's cancellation costs more than an ulp.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [1e20, 1.20054025580605e-309, 4.9375],
+        [
+            q(-3940547851.064748, -5871293098.774895, 3940547847.928872, -5871293097.770748),
+            q(-2361376402.112773, 10792281244.013477, 392382152.6489887, -22082045877.384117),
+            q(7455826437.638229, -4287415195.898918, -4422732402.149665, -2543257983.132128),
+        ],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!((fwd - back).abs() <= 1e-12, "max |gamma| {fwd} forwards, {back} reversed");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): climb angle next to a stationary end"]
+fn climb_angle_next_to_a_stationary_end_is_noise() {
+    // The fuzz input: A(t) = A0 (1-t)^2, a straight line climbing at
+    // 3.8e-4 rad, stopping at t = 1. max |gamma| is pi/2: at the roots of
+    // the climb polynomial next to t = 1 the power-form z' is rounding noise
+    // and the speed ~1e-20 (the reverse, A0 = 0, gives the right 3.8e-4).
+    let a0 = Quat::new(-49.0625, 45.8125, 258048.05639648438, 0.0);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [a0, Quat::default(), Quat::default()]).unwrap();
+    let d = a0.sandwich(0);
+    let want = (d[2] / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()).asin().abs();
+    let got = Shape3d::new(&c).max_climb_angle().0;
+    assert!((got - want).abs() <= 1e-12, "max |gamma| {got}, the line climbs at {want}");
+}
