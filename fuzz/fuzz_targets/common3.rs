@@ -70,7 +70,15 @@ impl RuleSpec {
 #[derive(Arbitrary, Debug, Clone)]
 pub enum Spec3 {
     /// `from_poses3(start, goal, k0, k1, rule)`; poses `(x, y, z, heading)` and a pitch.
-    Poses { start: [F; 4], start_pitch: Pitch, goal: [F; 4], goal_pitch: Pitch, k0: Option<F>, k1: Option<F>, rule: RuleSpec },
+    Poses {
+        start: [F; 4],
+        start_pitch: Pitch,
+        goal: [F; 4],
+        goal_pitch: Pitch,
+        k0: Option<F>,
+        k1: Option<F>,
+        rule: RuleSpec,
+    },
     /// `hermite3(p0, p5, d0, d1, rule)`.
     Hermite { p0: [F; 3], p5: [F; 3], d0: [F; 3], d1: [F; 3], rule: RuleSpec },
     /// `SpatialPH::new(p0, A)`, rows `(w, x, y, z)`.

@@ -93,7 +93,10 @@ fuzz_target!(|input: Input| {
         let k = shape.curvature(t);
         check!(!k.is_nan() && k >= 0.0, "curvature({t}) = {k} of {curve:?}");
         if k.is_finite() {
-            check!(k <= kmax * (1.0 + 1e-9), "curvature({t}) = {k:e} above max_curvature {kmax:e} (at {tk}) of {curve:?}");
+            check!(
+                k <= kmax * (1.0 + 1e-9),
+                "curvature({t}) = {k:e} above max_curvature {kmax:e} (at {tk}) of {curve:?}"
+            );
         }
     }
 
@@ -116,11 +119,17 @@ fuzz_target!(|input: Input| {
     }
 
     let (gmax, tg) = shape.max_climb_angle();
-    check!((0.0..=FRAC_PI_2).contains(&gmax) && (0.0..=1.0).contains(&tg), "max_climb_angle ({gmax}, {tg}) of {curve:?}");
+    check!(
+        (0.0..=FRAC_PI_2).contains(&gmax) && (0.0..=1.0).contains(&tg),
+        "max_climb_angle ({gmax}, {tg}) of {curve:?}"
+    );
     for &t in &ts {
         let g = shape.climb_angle(t);
         check!(g.abs() <= FRAC_PI_2, "climb_angle({t}) = {g} of {curve:?}");
-        check!(g.abs() <= gmax * (1.0 + 1e-9) + CLIMB_ABS, "|climb_angle({t})| = {g:e} above max {gmax:e} (at {tg}) of {curve:?}");
+        check!(
+            g.abs() <= gmax * (1.0 + 1e-9) + CLIMB_ABS,
+            "|climb_angle({t})| = {g:e} above max {gmax:e} (at {tg}) of {curve:?}"
+        );
     }
     let gamma = input.gamma.0 * FRAC_PI_2;
     let (ex, te) = shape.climb_excess(gamma);
@@ -176,7 +185,11 @@ fn check_ends(curve: &SpatialPH, e: &Ends) {
     let scale = magnitude(&[e.p0, e.p5]).max(norm3(sub3(e.p5, e.p0)));
     let end = curve.end_point();
     let err = norm3(sub3(end, e.p5));
-    check!(err <= 1e-6 * scale, "end point {end:?} is not the goal {:?} (error {err:e}, scale {scale:e}); {curve:?}", e.p5);
+    check!(
+        err <= 1e-6 * scale,
+        "end point {end:?} is not the goal {:?} (error {err:e}, scale {scale:e}); {curve:?}",
+        e.p5
+    );
     check!(curve.p0 == e.p0, "start {:?} is not {:?}", curve.p0, e.p0);
 }
 

@@ -343,11 +343,8 @@ fn a_stationary_end_point_is_singular() {
     assert!(!Shape3d::new(&c).is_regular(), "speed at t = 1: {}", c.speed(1.0));
     // What it does to a curve that twists: A2 = 0 gives a finite max |tau|
     // (1.49e31 1/m), its reverse (A0 = 0) the documented +inf.
-    let c = SpatialPH::new(
-        [0.0; 3],
-        [Quat::new(1.0, 0.3, 0.2, 0.1), Quat::new(0.2, 1.0, 0.5, 0.3), Quat::default()],
-    )
-    .unwrap();
+    let c = SpatialPH::new([0.0; 3], [Quat::new(1.0, 0.3, 0.2, 0.1), Quat::new(0.2, 1.0, 0.5, 0.3), Quat::default()])
+        .unwrap();
     let (fwd, back) = (Shape3d::new(&c).max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
     assert_eq!(fwd, back, "max |tau| {fwd:e} forwards, {back:e} reversed");
     assert!(!Shape3d::new(&c).is_regular());

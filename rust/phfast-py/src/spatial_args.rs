@@ -97,7 +97,10 @@ pub fn free_angles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<(f64, 
     if t.len() != 2 {
         return Err(invalid_input(format!("{name} must hold two angles (phi0, phi2), got {}", t.len())));
     }
-    let (a, b) = (convert::real(&t.get_item(0)?, &format!("{name}[0]"))?, convert::real(&t.get_item(1)?, &format!("{name}[1]"))?);
+    let (a, b) = (
+        convert::real(&t.get_item(0)?, &format!("{name}[0]"))?,
+        convert::real(&t.get_item(1)?, &format!("{name}[1]"))?,
+    );
     for (k, v) in [(0, a), (1, b)] {
         if !v.is_finite() {
             return Err(invalid_input(format!("{name}[{k}] must be finite, got {v}")));

@@ -115,11 +115,7 @@ impl PySpatialBatch {
             curves.push(c);
         }
         let rows = py.detach(|| {
-            guarded(|| {
-                map_indexed_with(n, PARALLEL_THRESHOLD, 8, |i| {
-                    row_of(curves[i], (angles[i][0], angles[i][1]))
-                })
-            })
+            guarded(|| map_indexed_with(n, PARALLEL_THRESHOLD, 8, |i| row_of(curves[i], (angles[i][0], angles[i][1]))))
         })?;
         Ok(PySpatialBatch { rows })
     }
