@@ -274,3 +274,44 @@ def test_an_empty_batch_round_trips() -> None:
     again = pickle.loads(pickle.dumps(b))
     assert len(again) == 0 and again == b and again.control_points.shape == (0, 6, 3)
     assert again.angles.shape == (0, 2) and again.length.shape == (0,)
+
+
+def test_core_shapes_round_trip_with_their_rounding() -> None:
+    """``_core.Shape3`` (what the obstacles hold, accepted by the clearance
+    functions) pickles as its constructor's arguments and its rounding."""
+    core = phfast._core.Shape3
+    for o in [*_obstacles(), Box((1, 2, 3), (1e-3, 4e5, 2), -7.0), Cylinder((0, 0), 1e-6, -1e-6, 1e-6)]:
+        shape = o._shape
+        for protocol in PROTOCOLS:
+            data = pickle.dumps(shape, protocol=protocol)
+            for back in (pickle.loads(data), _pure_python_loads(data)):
+                assert type(back) is core and back.kind == shape.kind and back.rounding == shape.rounding
+                assert _same_bits(np.asarray(back.bounds), np.asarray(shape.bounds))
+                if shape.vertices is not None:
+                    assert _same_bits(back.vertices, shape.vertices)
+                for c in _curves()[:6]:
+                    a, b = phfast._core.clearance3(c.control_points, shape), phfast._core.clearance3(c.control_points, back)
+                    assert a == b
+                p = (1.5, -2.0, 4.0)
+                assert back.distance_to_point(p) == shape.distance_to_point(p)
+
+
+@pytest.mark.parametrize(
+    ("args", "error", "match"),
+    [
+        (("cone", ((0, 0, 0), 1.0), 0.0), ValueError, "kind"),
+        (("sphere", ((0, 0, 0),), 0.0), ValueError, "parts"),
+        (("sphere", [(0, 0, 0), 1.0], 0.0), TypeError, "parts"),
+        (("sphere", ((0, 0, math.nan), 1.0), 0.0), ValueError, "center"),
+        (("sphere", ((0, 0, 0), 1.0), 0.5), ValueError, "rounding"),
+        (("cylinder", ((0, 0), 1.0, 2.0, 1.0), 0.0), ValueError, "z_min"),
+        (("box", ((0, 0, 0), (1, 1, 1), 0.0), -1.0), ValueError, "d"),
+        (("box", ((0, 0, 0), (1, 0, 1), 0.0), 0.0), ValueError, r"size\[1\]"),
+        (("prism", (np.zeros((2, 2)), 0.0, 1.0), 0.0), ValueError, "vertices"),
+        (("prism", (np.array([[0, 0], [1, 0], [0, 1]]), 0.0, 1.0), math.inf), ValueError, "rounding"),
+    ],
+)
+def test_hostile_core_shape_pickles_are_refused(args: tuple[Any, ...], error: type, match: str) -> None:
+    data = pickle.dumps(_Payload(phfast._core.Shape3._rebuild, *args))
+    with pytest.raises(error, match=match):
+        pickle.loads(data)

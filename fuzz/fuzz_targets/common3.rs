@@ -195,13 +195,8 @@ impl CurveSource {
 }
 
 pub fn norm3(a: [f64; 3]) -> f64 {
-    // Scaled by a power of two (exact) so the squares cannot overflow.
-    let m = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if m == 0.0 || !m.is_finite() {
-        return m;
-    }
-    let s = 2f64.powi(-(m.log2().floor() as i32));
-    (a[0] * s).hypot(a[1] * s).hypot(a[2] * s) / s
+    // hypot: no overflow of the squares, no loss of subnormals.
+    a[0].hypot(a[1]).hypot(a[2])
 }
 
 pub fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

@@ -150,10 +150,13 @@ fuzz_target!(|input: Input| {
     // divides the power-form z' (rounding noise there) by a speed ~1e-20:
     // pi/2 on a level line; fuzz_regressions.rs::
     // climb_angle_next_to_a_stationary_end_is_noise (ignored until fixed).
+    // A small torsion is the cancellation of a triple product: its error is
+    // relative to the curve's bending, 1e-9 of (max kappa + 1 / length).
+    let tau_abs = if kmax.is_finite() && length > 0.0 { 1e-9 * (kmax + 1.0 / length) } else { 0.0 };
     let climb_back = if stationary_end(&curve) { gmax } else { back.max_climb_angle().0 };
     for (what, a, b, abs) in [
         ("max_curvature", kmax, back.max_curvature().0, 0.0),
-        ("max_torsion", tmax, back.max_torsion().0, 0.0),
+        ("max_torsion", tmax, back.max_torsion().0, tau_abs),
         ("max_climb_angle", gmax, climb_back, CLIMB_ABS),
     ] {
         check!(

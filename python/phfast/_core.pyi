@@ -724,6 +724,10 @@ class Shape3:
     def rounding(self) -> float: ...
     @property
     def vertices(self) -> _F64 | None: ...
+    @staticmethod
+    def _rebuild(kind: str, parts: tuple[Any, ...], rounding: _Real) -> Shape3:
+        """The shape of kind ("sphere", "cylinder", "prism", "box") from its constructor's arguments, grown by
+        rounding (m): unpickling."""
 
 class Clearance3:
     """distance (m, 0 on contact), t (a crossing's first entry), point (x, y, z), intersects."""

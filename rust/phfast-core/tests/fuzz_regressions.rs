@@ -443,3 +443,47 @@ fn climb_angle_next_to_a_stationary_end_is_noise() {
     let got = Shape3d::new(&c).max_climb_angle().0;
     assert!((got - want).abs() <= 1e-12, "max |gamma| {got}, the line climbs at {want}");
 }
+
+#[test]
+fn a_small_torsion_is_exact_to_the_bending_scale() {
+    // The fuzz input (a nearly planar curve): max |tau| 4.3130811022e-10
+    // forwards, 4.3130811125e-10 reversed, 2.4e-9 apart relatively: the
+    // triple product cancels, so the torsion is exact to 1e-9 of the
+    // bending (max kappa + 1 / length), not of itself (the target's rule).
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [3.141592653589793, -4082.1982421875, 0.8125],
+        [
+            q(16.622174720666877, -28.0401091094746, 28.021602589646363, 47.26991547376161),
+            q(80.82347533833342, -0.01711535693167987, 0.01710347109886291, 80.89562950302617),
+            q(47.253672103734985, 28.048985602002453, -28.030473681458975, 16.638418089128937),
+        ],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (fwd, back) = (s.max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    let tol = 1e-9 * (s.max_curvature().0 + 1.0 / c.length());
+    assert!(fwd > 4e-10 && (fwd - back).abs() <= tol, "max |tau| {fwd:e} forwards, {back:e} reversed, tol {tol:e}");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle misses an interior maximum"]
+fn max_climb_angle_misses_an_interior_maximum() {
+    // The fuzz input: A2 = 0 (the curve stops at t = 1). max |gamma| is
+    // 1.4545e-5 (at t = 0) but |climb_angle(0.5)| = 1.6516e-5, and r' from
+    // the Bernstein-form generator, sampled on [0, 1), climbs more.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [-0.0625, -0.0625, -0.0625],
+        [q(63.0, -0.0625, -0.0625, 63.9375), q(-0.0625, 0.0, 0.0, 0.0), Quat::default()],
+    )
+    .unwrap();
+    // The independent climb: r' = A i A* from the Bernstein-form generator.
+    let climb = |t: f64| {
+        let a = c.a_at(t);
+        (a.sandwich(0)[2] / a.norm_sqr()).clamp(-1.0, 1.0).asin().abs()
+    };
+    let sampled = (0..1000).map(|i| climb(i as f64 / 1000.0)).fold(0.0, f64::max);
+    let (g, t) = Shape3d::new(&c).max_climb_angle();
+    assert!(g >= sampled * (1.0 - 1e-9), "max |gamma| {g:e} at {t}, sampled {sampled:e}");
+}

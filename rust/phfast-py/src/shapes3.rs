@@ -8,6 +8,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use phfast_core::obstacles3::{self as o3, Clearance3, Curve3, Shape3, Solid};
 use phfast_core::C;
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 /// A 3-D obstacle in the core: a sphere, a vertical cylinder, a prism or a
 /// yawed box, possibly rounded. Users normally build ``phfast.Sphere``,
@@ -153,6 +154,63 @@ impl PyShape3 {
     #[getter]
     fn rounding(&self) -> f64 {
         self.0.rounding
+    }
+
+    /// Pickles as the constructor of its kind and its arguments, then
+    /// ``inflated(rounding)`` (``_rebuild``): each goes through the checks.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let me = slf.get();
+        let kind = me.kind();
+        let parts = match &me.0.solid {
+            Solid::Sphere { center, radius } => (*center, *radius).into_pyobject(py)?.into_any(),
+            Solid::Cylinder { center, radius, z_min, z_max } => {
+                (*center, *radius, *z_min, *z_max).into_pyobject(py)?.into_any()
+            }
+            Solid::Prism { z_min, z_max, .. } => (me.vertices(py)?, *z_min, *z_max).into_pyobject(py)?.into_any(),
+            // half = 0.5 size, so 2 half is the size (to the bit above 2^-1021 m; a
+            // subnormal size whose half rounded does not load back: a ValueError).
+            Solid::Box { center, half, yaw } => (*center, half.map(|h| 2.0 * h), *yaw).into_pyobject(py)?.into_any(),
+        };
+        let args =
+            PyTuple::new(py, [kind.into_pyobject(py)?.into_any(), parts, me.0.rounding.into_pyobject(py)?.into_any()])?;
+        Ok((slf.get_type().getattr(pyo3::intern!(py, "_rebuild"))?, args))
+    }
+
+    /// The obstacle of ``kind`` (``"sphere"``, ``"cylinder"``, ``"prism"``,
+    /// ``"box"``) from the arguments ``parts`` of its constructor, grown by
+    /// ``rounding`` (m; unpickling).
+    #[staticmethod]
+    fn _rebuild(
+        py: Python<'_>,
+        kind: &Bound<'_, PyAny>,
+        parts: &Bound<'_, PyAny>,
+        rounding: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let kind = convert::choice(kind, "kind", &["sphere", "cylinder", "prism", "box"])?;
+        let parts = parts.cast::<PyTuple>().map_err(|_| type_error("parts must be a tuple"))?;
+        let want = match kind.as_str() {
+            "sphere" => 2,
+            _ => 3 + (kind == "cylinder") as usize,
+        };
+        if parts.len() != want {
+            return Err(invalid_input(format!("parts of a {kind} must hold {want} values, got {}", parts.len())));
+        }
+        let p = |k: usize| parts.get_item(k);
+        let base = match kind.as_str() {
+            "sphere" => Self::sphere(&p(0)?, &p(1)?)?,
+            "cylinder" => Self::cylinder(&p(0)?, &p(1)?, &p(2)?, &p(3)?)?,
+            "prism" => Self::prism(py, &p(0)?, &p(1)?, &p(2)?)?,
+            _ => Self::cuboid(&p(0)?, &p(1)?, Some(&p(2)?))?,
+        };
+        let r = convert::real(rounding, "rounding")?;
+        if r == 0.0 {
+            return Ok(base);
+        }
+        if matches!(base.0.solid, Solid::Sphere { .. }) {
+            return Err(invalid_input(format!("rounding of a sphere must be 0 (its radius grows), got {r}")));
+        }
+        base.inflated(rounding)
     }
 
     /// A prism's footprint vertices ``(n, 2)`` (counter-clockwise), else None.
