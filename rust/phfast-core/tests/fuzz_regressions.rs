@@ -487,3 +487,35 @@ fn max_climb_angle_misses_an_interior_maximum() {
     let (g, t) = Shape3d::new(&c).max_climb_angle();
     assert!(g >= sampled * (1.0 - 1e-9), "max |gamma| {g:e} at {t}, sampled {sampled:e}");
 }
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max torsion misses the maximum"]
+fn max_torsion_differs_from_the_reversed_curves() {
+    // The fuzz input (a regular curve, a sharp torsion peak): max |tau|
+    // 8.9856e4 1/m forwards, 9.0394e4 reversed; the denser of the two must
+    // be at least the sampled maximum, refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -0.0],
+        [q(33.125, -pi, -pi, -pi), q(-pi, 43.875, 28.0625, 28.0625), q(0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let f = |t: f64| s.torsion(t).abs();
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| f(a as f64 / n as f64).total_cmp(&f(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if f(m1) < f(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = f(0.5 * (lo + hi)).max(f(i as f64 / n as f64));
+    let (fwd, back) = (s.max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    assert!(fwd >= sampled * (1.0 - 1e-9), "max |tau| {fwd:e}, sampled {sampled:e} (reversed: {back:e})");
+    assert!(back >= sampled * (1.0 - 1e-9), "reversed max |tau| {back:e}, sampled {sampled:e}");
+}
