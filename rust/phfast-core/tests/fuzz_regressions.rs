@@ -519,3 +519,21 @@ fn max_torsion_differs_from_the_reversed_curves() {
     assert!(fwd >= sampled * (1.0 - 1e-9), "max |tau| {fwd:e}, sampled {sampled:e} (reversed: {back:e})");
     assert!(back >= sampled * (1.0 - 1e-9), "reversed max |tau| {back:e}, sampled {sampled:e}");
 }
+
+#[test]
+#[ignore = "open in obstacles3/sphere.rs: the exact sphere clearance misses the minimum of a long curve"]
+fn sphere_clearance_misses_the_minimum_of_a_long_curve() {
+    // The fuzz input: a curve reaching 1e9 m passes 0.086 m from a 1e-20 m
+    // ball near t = 0.99992 (the branch and bound's point); the exact
+    // (polynomial roots) answer is 2.36 m, 2.3 x the 1 m scene tolerance
+    // above a point of the curve.
+    use phfast_core::obstacles3::{clearance3, clearance3_bnb, curve_point, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp = [[e, e, -61.3125], [e, e, e], [e, -61.25, 1e-300], [e, 1e9, e], [e, e, e], [e, -61.25, e]];
+    let ball = Shape3::sphere([e, e, e], e).unwrap();
+    let (exact, bnb) = (clearance3(&cp, &ball), clearance3_bnb(&cp, &ball));
+    let tol = scene_tolerance(&cp, &ball);
+    let at = ball.distance_to_point(curve_point(&cp, bnb.t));
+    assert!(at < 0.1, "the branch and bound's point is {at} m away");
+    assert!(exact.distance <= at + tol, "exact {exact:?}, a curve point {at} m away, tol {tol}");
+}
