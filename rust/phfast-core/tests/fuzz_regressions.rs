@@ -325,3 +325,215 @@ fn polygon_vertex_at_min_positive_overflows_parry_binning() {
     let e = Shape::polygon(v).unwrap_err().to_string();
     assert!(e.contains("self-intersecting"), "{e}");
 }
+
+// ---------------------------------------------------------------------------
+// The spatial targets (fuzz/fuzz_targets/spatial.rs, clearance3.rs).
+// ---------------------------------------------------------------------------
+
+use phfast_core::spatial::{Quat, Shape as Shape3d, SpatialPH};
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): a generator vanishing at t = 1 reads as regular"]
+fn a_stationary_end_point_is_singular() {
+    // The fuzz input: A(t) = A0 (1-t)^2, so the speed |A|^2 is exactly 0 at
+    // t = 1; `regular_speed` evaluates sigma(1) from the power form (1 - 4 +
+    // 6 - 4 + 1, rounded) instead of |A2|^2 = 0 and calls it regular.
+    let q = Quat::new(-49.0625, -35.125, 258048.01000976563, 0.0);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [q, Quat::default(), Quat::default()]).unwrap();
+    assert!(!Shape3d::new(&c).is_regular(), "speed at t = 1: {}", c.speed(1.0));
+    // What it does to a curve that twists: A2 = 0 gives a finite max |tau|
+    // (1.49e31 1/m), its reverse (A0 = 0) the documented +inf.
+    let c = SpatialPH::new([0.0; 3], [Quat::new(1.0, 0.3, 0.2, 0.1), Quat::new(0.2, 1.0, 0.5, 0.3), Quat::default()])
+        .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    assert_eq!(fwd, back, "max |tau| {fwd:e} forwards, {back:e} reversed");
+    assert!(!Shape3d::new(&c).is_regular());
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
+fn climb_angle_near_vertical_loses_half_the_digits() {
+    // The fuzz input (a near-vertical start): max |gamma| is 1.5707963118937354
+    // forwards and pi/2 (the ratio rounded to 1) reversed, 1.5e-8 rad apart:
+    // an ulp of z'/sigma next to 1 is sqrt(2 eps) rad of asin.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [4.9375, -1.0, 30.0],
+        [
+            q(0.6571250845199127, -3.8447777304828024, 0.6571250845964121, 3.844777730930393),
+            q(-0.416929546838293, -4.101541750016751, 3.2387310093356163, 9.88124127912085),
+            q(3.421982748792161, -3.286062281290562, -2.02989086579038, -1.9492640082900494),
+        ],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!((fwd - back).abs() <= 1e-12, "max |gamma| {fwd} forwards, {back} reversed");
+}
+
+#[test]
+fn tangent_at_a_stationary_end_is_the_limit_direction() {
+    // The fuzz input: A(t) = A0 (1-t)^2, a straight, nearly horizontal line
+    // stopping at t = 1. The tangent there came from the power-form
+    // hodograph's derivatives, rounding noise: max |gamma| pi/2, reversed 1.2e-60.
+    let a0 = Quat::new(-7.586999999999998e-62, -0.0625, -0.0625, 0.0);
+    let c = SpatialPH::new([-8.625, -0.0625, 9.9375], [a0, Quat::default(), Quat::default()]).unwrap();
+    let d = a0.sandwich(0);
+    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    for t in [0.0, 0.5, 1.0] {
+        let u = c.tangent(t);
+        let err = (0..3).map(|k| (u[k] - d[k] / n).abs()).fold(0.0, f64::max);
+        assert!(err <= 1e-15, "tangent({t}) = {u:?}, the line's direction {:?}", d.map(|x| x / n));
+    }
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!(fwd < 1e-50 && back < 1e-50, "max |gamma| {fwd:e} forwards, {back:e} reversed (the line is level)");
+    // The same at t = 0, and where A' vanishes too (A = A2 t^2).
+    let r = SpatialPH::new([0.0; 3], [Quat::default(), Quat::default(), Quat::new(0.3, 0.2, -0.4, 1.0)]).unwrap();
+    let w = Quat::new(0.3, 0.2, -0.4, 1.0).sandwich(0);
+    let nw = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let u = r.tangent(0.0);
+    assert!((0..3).all(|k| (u[k] - w[k] / nw).abs() <= 1e-15), "{u:?} vs {w:?}");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): torsion(t) of a straight line is rounding noise"]
+fn torsion_of_a_straight_line_is_zero() {
+    // The fuzz input: A(t) = A0 (1-t)^2 traces a straight line (r' is
+    // A0 i A0* times (1-t)^4). max_torsion says 0 (planar to round-off) but
+    // torsion(0.5) = 3.9e24 1/m: r' x r'' is rounding noise, not 0, and the
+    // ratio of two noises is returned.
+    let a0 = Quat::new(-49.0625, 1e-12, 41.8125, 7.9683e-320);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [a0, Quat::default(), Quat::default()]).unwrap();
+    let s = Shape3d::new(&c);
+    assert_eq!(s.max_torsion().0, 0.0);
+    for t in [0.0, 0.25, 0.5, 0.75] {
+        assert!(s.torsion(t).abs() <= 1e-9, "torsion({t}) = {:e} on a straight line", s.torsion(t));
+    }
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
+fn climb_angle_near_vertical_loses_half_the_digits_2() {
+    // The second fuzz input: pi/2 forwards, 1.5707962349379698 reversed
+    // (9.2e-8 rad): the hodograph's cancellation costs more than an ulp.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [1e20, 1.20054025580605e-309, 4.9375],
+        [
+            q(-3940547851.064748, -5871293098.774895, 3940547847.928872, -5871293097.770748),
+            q(-2361376402.112773, 10792281244.013477, 392382152.6489887, -22082045877.384117),
+            q(7455826437.638229, -4287415195.898918, -4422732402.149665, -2543257983.132128),
+        ],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    assert!((fwd - back).abs() <= 1e-12, "max |gamma| {fwd} forwards, {back} reversed");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): climb angle next to a stationary end"]
+fn climb_angle_next_to_a_stationary_end_is_noise() {
+    // The fuzz input: A(t) = A0 (1-t)^2, a straight line climbing at
+    // 3.8e-4 rad, stopping at t = 1. max |gamma| is pi/2: at the roots of
+    // the climb polynomial next to t = 1 the power-form z' is rounding noise
+    // and the speed ~1e-20 (the reverse, A0 = 0, gives the right 3.8e-4).
+    let a0 = Quat::new(-49.0625, 45.8125, 258048.05639648438, 0.0);
+    let c = SpatialPH::new([-1.0, -0.0625, 0.0], [a0, Quat::default(), Quat::default()]).unwrap();
+    let d = a0.sandwich(0);
+    let want = (d[2] / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()).asin().abs();
+    let got = Shape3d::new(&c).max_climb_angle().0;
+    assert!((got - want).abs() <= 1e-12, "max |gamma| {got}, the line climbs at {want}");
+}
+
+#[test]
+fn a_small_torsion_is_exact_to_the_bending_scale() {
+    // The fuzz input (a nearly planar curve): max |tau| 4.3130811022e-10
+    // forwards, 4.3130811125e-10 reversed, 2.4e-9 apart relatively: the
+    // triple product cancels, so the torsion is exact to 1e-9 of the
+    // bending (max kappa + 1 / length), not of itself (the target's rule).
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [3.141592653589793, -4082.1982421875, 0.8125],
+        [
+            q(16.622174720666877, -28.0401091094746, 28.021602589646363, 47.26991547376161),
+            q(80.82347533833342, -0.01711535693167987, 0.01710347109886291, 80.89562950302617),
+            q(47.253672103734985, 28.048985602002453, -28.030473681458975, 16.638418089128937),
+        ],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (fwd, back) = (s.max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    let tol = 1e-9 * (s.max_curvature().0 + 1.0 / c.length());
+    assert!(fwd > 4e-10 && (fwd - back).abs() <= tol, "max |tau| {fwd:e} forwards, {back:e} reversed, tol {tol:e}");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle misses an interior maximum"]
+fn max_climb_angle_misses_an_interior_maximum() {
+    // The fuzz input: A2 = 0 (the curve stops at t = 1). max |gamma| is
+    // 1.4545e-5 (at t = 0) but |climb_angle(0.5)| = 1.6516e-5, and r' from
+    // the Bernstein-form generator, sampled on [0, 1), climbs more.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [-0.0625, -0.0625, -0.0625],
+        [q(63.0, -0.0625, -0.0625, 63.9375), q(-0.0625, 0.0, 0.0, 0.0), Quat::default()],
+    )
+    .unwrap();
+    // The independent climb: r' = A i A* from the Bernstein-form generator.
+    let climb = |t: f64| {
+        let a = c.a_at(t);
+        (a.sandwich(0)[2] / a.norm_sqr()).clamp(-1.0, 1.0).asin().abs()
+    };
+    let sampled = (0..1000).map(|i| climb(i as f64 / 1000.0)).fold(0.0, f64::max);
+    let (g, t) = Shape3d::new(&c).max_climb_angle();
+    assert!(g >= sampled * (1.0 - 1e-9), "max |gamma| {g:e} at {t}, sampled {sampled:e}");
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max torsion misses the maximum"]
+fn max_torsion_differs_from_the_reversed_curves() {
+    // The fuzz input (a regular curve, a sharp torsion peak): max |tau|
+    // 8.9856e4 1/m forwards, 9.0394e4 reversed; the denser of the two must
+    // be at least the sampled maximum, refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -0.0],
+        [q(33.125, -pi, -pi, -pi), q(-pi, 43.875, 28.0625, 28.0625), q(0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let f = |t: f64| s.torsion(t).abs();
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| f(a as f64 / n as f64).total_cmp(&f(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if f(m1) < f(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = f(0.5 * (lo + hi)).max(f(i as f64 / n as f64));
+    let (fwd, back) = (s.max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    assert!(fwd >= sampled * (1.0 - 1e-9), "max |tau| {fwd:e}, sampled {sampled:e} (reversed: {back:e})");
+    assert!(back >= sampled * (1.0 - 1e-9), "reversed max |tau| {back:e}, sampled {sampled:e}");
+}
+
+#[test]
+#[ignore = "open in obstacles3/sphere.rs: the exact sphere clearance misses the minimum of a long curve"]
+fn sphere_clearance_misses_the_minimum_of_a_long_curve() {
+    // The fuzz input: a curve reaching 1e9 m passes 0.086 m from a 1e-20 m
+    // ball near t = 0.99992 (the branch and bound's point); the exact
+    // (polynomial roots) answer is 2.36 m, 2.3 x the 1 m scene tolerance
+    // above a point of the curve.
+    use phfast_core::obstacles3::{clearance3, clearance3_bnb, curve_point, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp = [[e, e, -61.3125], [e, e, e], [e, -61.25, 1e-300], [e, 1e9, e], [e, e, e], [e, -61.25, e]];
+    let ball = Shape3::sphere([e, e, e], e).unwrap();
+    let (exact, bnb) = (clearance3(&cp, &ball), clearance3_bnb(&cp, &ball));
+    let tol = scene_tolerance(&cp, &ball);
+    let at = ball.distance_to_point(curve_point(&cp, bnb.t));
+    assert!(at < 0.1, "the branch and bound's point is {at} m away");
+    assert!(exact.distance <= at + tol, "exact {exact:?}, a curve point {at} m away, tol {tol}");
+}
