@@ -2,7 +2,8 @@
 //! sphere at the origin): `D(t) = |r(t)|^2` has degree 10, its minimum on
 //! [0, 1] is at an end or a root of `D'` (degree 9); the first entry of a
 //! crossing is the first root of `D - radius^2` (degree 10), both by the
-//! crate's root finder.
+//! crate's root finder; when the power form's rounding could move the
+//! distance by more than the tolerance, the certified branch and bound.
 
 use super::local::{Found, Local};
 use super::{curve_point, Curve3};
@@ -55,6 +56,14 @@ pub(crate) fn sphere_clearance(f: &Local) -> Found {
     offer(1.0);
     for &t in roots_in(&dd, 0.0, 1.0).as_slice() {
         offer(t);
+    }
+    // Horner's bound on the rounding of D on [0, 1]: where it could move the
+    // distance by more than the tolerance (a curve far larger than its gap
+    // to the sphere, the power form's terms cancelling), the certified
+    // branch and bound answers instead (the clearance3 fuzz target's find).
+    let rounding = 4.0 * 11.0 * f64::EPSILON * d.iter().map(|v| v.abs()).sum::<f64>();
+    if rounding > 2.0 * best.0 * f.tol {
+        return super::search::clearance(f);
     }
     if best.0 > 0.0 {
         return Found { distance: best.0, t: best.1, intersects: false };

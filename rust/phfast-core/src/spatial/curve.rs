@@ -223,6 +223,21 @@ impl SpatialPH {
         [1.0, 0.0, 0.0]
     }
 
+    /// The piece `r(t0 + (t1 - t0) u)`, `u` in [0, 1], as a curve of its own:
+    /// the generator's blossom values `A(t0), A(t0, t1), A(t1)` times
+    /// `sqrt(t1 - t0)` (`0 <= t0 < t1 <= 1`).
+    pub fn sub_curve(&self, t0: f64, t1: f64) -> SpatialPH {
+        let [a0, a1, a2] = self.a;
+        let blossom = |s: f64, t: f64| {
+            a0.scale((1.0 - s) * (1.0 - t)) + a1.scale((1.0 - s) * t + s * (1.0 - t)) + a2.scale(s * t)
+        };
+        let h = (t1 - t0).sqrt();
+        SpatialPH {
+            p0: self.point(t0),
+            a: [blossom(t0, t0).scale(h), blossom(t0, t1).scale(h), blossom(t1, t1).scale(h)],
+        }
+    }
+
     /// The same curve traversed backwards, `r(1 - t)`: `A(1-t) k` reversed
     /// (`k i k* = -i`).
     pub fn reversed(&self) -> SpatialPH {

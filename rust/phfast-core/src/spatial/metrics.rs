@@ -26,6 +26,10 @@ use crate::quadrature;
 /// Relative tolerance of the bending-energy quadrature.
 pub const ENERGY_REL_TOL: f64 = 1e-13;
 
+/// `|g_perp|` (normalised curve) at or below which the curve is straight
+/// to round-off there: torsion 0.
+pub const STRAIGHT_G_PERP: f64 = 1e-200;
+
 /// A curve counts as singular (a stationary point: unbounded curvature)
 /// when `min sigma < SINGULAR_SPEED_RATIO * max |A_k|^2` on [0, 1].
 pub const SINGULAR_SPEED_RATIO: f64 = 1e-18;
@@ -115,10 +119,22 @@ pub struct Shape {
     pub h: [[f64; 5]; 3],
     /// Whether the speed has no zero on [0, 1] ([`Shape::is_regular`]).
     regular: bool,
+    /// The curve as given (its maxima over two halves, [`super::ends`]).
+    pub curve: SpatialPH,
+    /// Whether an end's speed is below [`super::ends::SKEW_RATIO`] of the
+    /// largest (the power forms lose digits next to it: the maxima are then
+    /// taken over two halves, each in the power form at its outer end).
+    pub skewed: bool,
 }
 
 impl Shape {
     pub fn new(c: &SpatialPH) -> Shape {
+        Shape::with_skew_check(c, true)
+    }
+
+    /// [`Shape::new`]; `check_skew = false` for the halves of
+    /// [`super::ends`] (already centred at their slow end).
+    pub(super) fn with_skew_check(c: &SpatialPH, check_skew: bool) -> Shape {
         let k = pow2_normaliser(&c.a);
         let norm = SpatialPH { p0: [0.0; 3], a: c.a.map(|q| q.scale(k)) };
         let [b0, b1, b2] = norm.power_generator();
@@ -145,7 +161,8 @@ impl Shape {
         }
         let sigma = norm.speed_poly();
         let regular = regular_speed(&norm, &sigma);
-        Shape { norm, k2: k * k, sigma, g, r, n, h, regular }
+        let skewed = check_skew && super::ends::is_skewed(&norm);
+        Shape { norm, k2: k * k, sigma, g, r, n, h, regular, curve: *c, skewed }
     }
 
     /// `|g_perp(t)|` of the normalised curve.
@@ -187,9 +204,10 @@ impl Shape {
             d3[i] = ((12.0 * h[4]) * t + 6.0 * h[3]) * t + 2.0 * h[2];
         }
         // |r' x r''| = 2 sigma |g_perp|, g from the generator's products:
-        // exactly 0 on a straight stretch, where the cross product of the
-        // power-form derivatives is rounding noise.
-        if self.g_perp(t) == 0.0 {
+        // 0 on a straight stretch up to subnormal rounding (normalised
+        // units, generator ~ 1), where the cross product of the power-form
+        // derivatives is rounding noise.
+        if self.g_perp(t) <= STRAIGHT_G_PERP {
             return 0.0;
         }
         let c = cross3(d1, d2);
@@ -224,6 +242,13 @@ impl Shape {
 
     /// Exact max |kappa| (1/m) and a parameter where it is attained.
     pub fn max_curvature(&self) -> (f64, f64) {
+        if self.skewed {
+            return super::ends::two_sided(&self.curve, |s| s.max_curvature_direct());
+        }
+        self.max_curvature_direct()
+    }
+
+    fn max_curvature_direct(&self) -> (f64, f64) {
         if !self.is_regular() {
             return (f64::INFINITY, self.least_speed());
         }
@@ -246,6 +271,13 @@ impl Shape {
     /// when the curve has a point of zero curvature (or of zero speed)
     /// where it twists.
     pub fn max_torsion(&self) -> (f64, f64) {
+        if self.skewed {
+            return super::ends::two_sided(&self.curve, |s| s.max_torsion_direct());
+        }
+        self.max_torsion_direct()
+    }
+
+    fn max_torsion_direct(&self) -> (f64, f64) {
         let nscale = self.n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let sscale = self.sigma.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if nscale <= 1e-13 * sscale.powi(3).max(f64::MIN_POSITIVE) {
@@ -339,6 +371,13 @@ impl Shape {
 
     /// Exact max |gamma| (rad) and a parameter where it is attained.
     pub fn max_climb_angle(&self) -> (f64, f64) {
+        if self.skewed {
+            return super::ends::two_sided(&self.curve, |s| s.max_climb_angle_direct());
+        }
+        self.max_climb_angle_direct()
+    }
+
+    fn max_climb_angle_direct(&self) -> (f64, f64) {
         let z1 = self.h[2].to_vec();
         let m = padd(&pmul(&pder(&z1), &self.sigma), &pscale(&pmul(&z1, &pder(&self.sigma)), -1.0));
         let mut best = best_of(&m, |t| self.climb_angle(t).abs());

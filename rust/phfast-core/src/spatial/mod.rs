@@ -8,6 +8,7 @@
 //! - [`cubic_rule`]: the default free-angle rule (cheap, closed form);
 //! - [`metrics`]: curvature, torsion, their exact maxima, bending energy,
 //!   climb angle;
+//! - [`ends`]: maxima of curves with a slow end (two halves);
 //! - [`frames`]: Euler-Rodrigues and rotation-minimising frames;
 //! - [`batch`]: many pose pairs at once;
 //! - [`roots`]: real roots beyond the crate root finder's degree;
@@ -17,6 +18,7 @@ pub mod batch;
 pub mod crit;
 pub mod cubic_rule;
 pub mod curve;
+pub mod ends;
 pub mod frames;
 pub mod hermite3;
 pub mod metrics;
