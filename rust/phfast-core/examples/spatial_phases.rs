@@ -44,5 +44,4 @@ fn main() {
         acc += sh.k2;
     }
     println!("{acc}");
-    for i in 0..8 {}
 }
