@@ -99,7 +99,26 @@ def numpy_side(rows: int, repeat: int) -> tuple[float, dict[str, float]]:
         "max_curvature (rel)": float(np.max(np.abs(kappa - b.max_curvature) / b.max_curvature)),
         "max_torsion (rel)": float(np.max(np.abs(tau - b.max_torsion) / np.maximum(b.max_torsion, 1e-300))),
     }
+    # The worst torsion row judged by a third computation: dense sampling refined by golden section.
+    i = int(np.argmax(np.abs(tau - b.max_torsion) / np.maximum(b.max_torsion, 1e-300)))
+    diff["max_torsion, worst row: dense refinement vs phfast (rel)"] = abs(dense_max_torsion(b[i]) - b.max_torsion[i]) / b.max_torsion[i]
+    diff["max_torsion, worst row: dense refinement vs numpy (rel)"] = abs(dense_max_torsion(b[i]) - tau[i]) / b.max_torsion[i]
     return 1e9 * t / rows, diff
+
+
+def dense_max_torsion(curve) -> float:
+    """max |tau| (1/m) of one curve: 200 001 samples, the best refined by golden section."""
+    t = np.linspace(0.0, 1.0, 200_001)
+    f = np.abs(curve.torsion(t))
+    j = int(np.argmax(f))
+    lo, hi = t[max(j - 1, 0)], t[min(j + 1, len(t) - 1)]
+    for _ in range(100):
+        m1, m2 = lo + 0.382 * (hi - lo), lo + 0.618 * (hi - lo)
+        if abs(curve.torsion(m1)) < abs(curve.torsion(m2)):
+            lo = m1
+        else:
+            hi = m2
+    return max(float(f[j]), abs(float(curve.torsion(0.5 * (lo + hi)))))
 
 
 def main() -> None:

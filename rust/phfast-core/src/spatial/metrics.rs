@@ -328,13 +328,20 @@ impl Shape {
                 None
             }
         };
-        // A sign change isolated where N keeps one sign is refined only when
-        // it can be a maximum of |tau| (the test `accept` makes at the root).
-        let wanted = |dir: i8, u0: f64, u1: f64| {
-            let (a, b) = (eval(&self.n, u0), eval(&self.n, u1));
-            let one_sign = (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0);
-            !one_sign || (dir < 0) == (a > 0.0)
+        // Where N has one sign on the whole of [0, 1] (all its Bernstein
+        // coefficients of one sign), a sign change is refined only when it
+        // can be a maximum of |tau| (the test `accept` makes at the root).
+        // Its values at a bracket's ends would not do: N can change sign
+        // twice inside (a sharp peak at an inflection was missed that way).
+        let nb = super::crit::bernstein(&self.n);
+        let sign = if nb.iter().all(|&v| v > 0.0) {
+            1
+        } else if nb.iter().all(|&v| v < 0.0) {
+            -1
+        } else {
+            0
         };
+        let wanted = |dir: i8, _: f64, _: f64| sign == 0 || (dir < 0) == (sign > 0);
         max_by_critical_points(&m, wanted, &mut accept, &mut best);
         best
     }

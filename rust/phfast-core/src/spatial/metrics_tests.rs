@@ -160,3 +160,19 @@ fn maxima_of_interpolants_are_never_below_dense_sampling() {
         }
     }
 }
+
+#[test]
+fn a_torsion_peak_where_n_changes_sign_twice_inside_a_bracket() {
+    // The batch benchmark's row 16188: N < 0 at both ends of [0, 1], > 0 at
+    // the torsion peak (an inflection's neighbourhood, max |tau| 64.977 1/m
+    // at t = 0.647); a filter judging N by a bracket's ends reported 4.0e-5.
+    let s = [-7.057548645822763, -20.078582500999165, 23.329705909654948, 1.6228080145639345, 0.7736488479993255];
+    let g = [-21.596917928961755, 42.36072549269409, 25.818065240337063, 1.790521521298254, 0.09164292089363846];
+    let a = crate::spatial::Pose3::new(s[0], s[1], s[2], s[3], s[4]).unwrap();
+    let b = crate::spatial::Pose3::new(g[0], g[1], g[2], g[3], g[4]).unwrap();
+    let (c, _) = crate::spatial::from_poses3(&a, &b, None, None, crate::spatial::Angles::Cubic).unwrap();
+    let sh = Shape::new(&c);
+    let (exact, t) = sh.max_torsion();
+    let dense = dense_max(|t| sh.torsion(t).abs());
+    assert!((exact - dense).abs() <= 1e-9 * dense && (t - 0.647).abs() < 1e-3, "{exact} at {t} vs {dense}");
+}
