@@ -537,3 +537,19 @@ fn sphere_clearance_misses_the_minimum_of_a_long_curve() {
     assert!(at < 0.1, "the branch and bound's point is {at} m away");
     assert!(exact.distance <= at + tol, "exact {exact:?}, a curve point {at} m away, tol {tol}");
 }
+
+#[test]
+fn distance_to_a_tiny_sphere_underflows_to_zero() {
+    // The fuzz input: a ball of radius 1.6e-314 m at z = 7.07e-258 m, the
+    // point at the origin. The local frame's scale came from |p - c|^2,
+    // which underflowed to 0: scale 1 and a distance of 0 (touching).
+    use phfast_core::obstacles3::{clearance3, Shape3};
+    let z = 7.066891876647628e-258;
+    let ball = Shape3::sphere([0.0, 0.0, z], 1.6143761117e-314).unwrap();
+    let d = ball.distance_to_point([0.0; 3]);
+    assert!((d - z).abs() <= 1e-12 * z, "distance {d:e}, expected {z:e}");
+    // The clearance of a curve through the origin, the same.
+    let cp = [[0.0, -z, 0.0], [0.0, -z / 2.0, 0.0], [0.0; 3], [0.0; 3], [0.0, z / 2.0, 0.0], [0.0, z, 0.0]];
+    let c = clearance3(&cp, &ball);
+    assert!(!c.intersects && (c.distance - z).abs() <= 1e-6 * z, "{c:?}");
+}

@@ -71,6 +71,17 @@ fn norm(a: &P3) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// `norm` where the squares neither under- nor overflow (the frame's
+/// scale of scenes below 1e-154 m or above 1e154 m); the same bits otherwise.
+fn reach_norm(a: &P3) -> f64 {
+    let n = norm(a);
+    if n > 1e-150 && n < 1e150 {
+        n
+    } else {
+        a[0].hypot(a[1]).hypot(a[2])
+    }
+}
+
 impl<'a> Local<'a> {
     pub fn new(shape: &'a Shape3, cp: &Curve3) -> Local<'a> {
         let (lo, hi) = shape.aabb();
@@ -83,8 +94,10 @@ impl<'a> Local<'a> {
         let mut frame = Local { shape, origin, rot, scale: 1.0, rounding: 0.0, tol: 0.0, parts: Vec::new(), cp: *cp };
         // The scale: a power of two at least the largest local coordinate.
         let unscaled: Vec<P3> = cp.iter().map(|p| frame.rotate_in(p)).collect();
-        let reach =
-            unscaled.iter().map(norm).fold(0.5 * norm(&[hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]]), f64::max);
+        let reach = unscaled
+            .iter()
+            .map(reach_norm)
+            .fold(0.5 * reach_norm(&[hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]]), f64::max);
         let e = if reach > 0.0 && reach.is_finite() { reach.log2().ceil().clamp(-1000.0, 1000.0) } else { 0.0 };
         frame.scale = 2f64.powi(e as i32);
         let inv = 1.0 / frame.scale;
