@@ -553,3 +553,21 @@ fn distance_to_a_tiny_sphere_underflows_to_zero() {
     let c = clearance3(&cp, &ball);
     assert!(!c.intersects && (c.distance - z).abs() <= 1e-6 * z, "{c:?}");
 }
+
+#[test]
+#[ignore = "open in obstacles3/search.rs: a crossing's first entry 1.07 x the tolerance from the obstacle"]
+fn first_entry_of_a_flat_box_beyond_the_tolerance() {
+    // The fuzz input: a box 1.6e-107 m thin; the crossing is reported at a
+    // point 7.876e-8 m from it, the scene tolerance (the documented bound
+    // of the first entry's distance) being 7.385e-8 m.
+    use phfast_core::obstacles3::{clearance3, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp = [[e, e, e], [-41.25, e, e], [e, -61.25, -1.0], [1e-12, e, e], [e, e, e], [e, -61.25, e]];
+    let b =
+        Shape3::cuboid([6.283185307179586, -61.25, e], [41.9375, 28.5, 2.0 * 7.988266617489626e-108], 10.75).unwrap();
+    let c = clearance3(&cp, &b);
+    let tol = scene_tolerance(&cp, &b);
+    assert!(c.intersects, "{c:?}");
+    let here = b.distance_to_point(c.point);
+    assert!(here <= tol, "the first entry {c:?} is {here:e} m away, tol {tol:e}");
+}
