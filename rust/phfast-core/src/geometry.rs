@@ -181,8 +181,12 @@ impl PolygonShape {
         inside
     }
 
-    /// Distance from a point to the boundary (parry2d polyline projection).
+    /// Distance from a point to the boundary (parry2d polyline projection);
+    /// NaN for a non-finite point (parry's projection panics on NaN).
     pub fn boundary_distance(&self, p: C) -> f64 {
+        if !(p.re.is_finite() && p.im.is_finite()) {
+            return f64::NAN;
+        }
         let big = p.re.abs().max(p.im.abs()).max(self.aabb.min.norm()).max(self.aabb.max.norm());
         let size = (self.aabb.max - self.aabb.min).norm();
         if !(big > HUGE) && size >= TINY {

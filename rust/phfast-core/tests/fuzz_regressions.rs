@@ -571,3 +571,16 @@ fn first_entry_of_a_flat_box_beyond_the_tolerance() {
     let here = b.distance_to_point(c.point);
     assert!(here <= tol, "the first entry {c:?} is {here:e} m away, tol {tol:e}");
 }
+
+#[test]
+fn distance_from_a_nan_point_to_a_prism_is_nan_not_a_panic() {
+    // The fuzz input: a rounded triangular prism probed at (NaN, -112.5,
+    // -112.5); parry2d's polyline projection unwrapped a None.
+    use phfast_core::obstacles3::Shape3;
+    let tri = vec![c(-112.5, -112.5), c(-112.5, 31.5), c(31.0625, -61.875)];
+    let prism = Shape3::prism(tri, -127470.0556640625, -80.9375).unwrap().inflated(31.0625).unwrap();
+    assert!(prism.distance_to_point([f64::NAN, -112.5, -112.5]).is_nan());
+    assert!(prism.distance_to_point([f64::INFINITY, 0.0, 0.0]).is_nan());
+    let poly = phfast_core::geometry::PolygonShape::new(vec![c(0.0, 0.0), c(1.0, 0.0), c(0.0, 1.0)]).unwrap();
+    assert!(poly.distance_to_point(c(f64::NAN, 0.5)).is_nan());
+}

@@ -210,8 +210,12 @@ impl Shape3 {
         (lo.map(|v| v - r), hi.map(|v| v + r))
     }
 
-    /// Distance (m) from a point to the obstacle, 0 inside (closed form).
+    /// Distance (m) from a point to the obstacle, 0 inside (closed form);
+    /// NaN for a non-finite point.
     pub fn distance_to_point(&self, p: P3) -> f64 {
+        if !p.iter().all(|v| v.is_finite()) {
+            return f64::NAN;
+        }
         local::Local::new(self, &[p; 6]).point_distance_m(p)
     }
 }
