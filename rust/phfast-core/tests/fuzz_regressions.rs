@@ -584,3 +584,40 @@ fn distance_from_a_nan_point_to_a_prism_is_nan_not_a_panic() {
     let poly = phfast_core::geometry::PolygonShape::new(vec![c(0.0, 0.0), c(1.0, 0.0), c(0.0, 1.0)]).unwrap();
     assert!(poly.distance_to_point(c(f64::NAN, 0.5)).is_nan());
 }
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle of an ill-scaled generator"]
+fn max_climb_angle_differs_from_the_reversed_curves() {
+    // The fuzz input (the seeded CI exploration's, FUZZ_SEED=1): A1 = 1e9
+    // beside |A0| ~ 47 and |A2| = 0.125. max |gamma| 1.476239 forwards,
+    // 1.476133 reversed; both against the climb sampled from the
+    // Bernstein-form generator, refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -0.0],
+        [q(0.0, 33.125, -pi, 33.125), q(-pi, 1e9, -pi, 1e-162), q(-0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let climb = |t: f64| {
+        let a = c.a_at(t);
+        let d = a.sandwich(0);
+        d[2].atan2(d[0].hypot(d[1])).abs()
+    };
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| climb(a as f64 / n as f64).total_cmp(&climb(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if climb(m1) < climb(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = climb(0.5 * (lo + hi)).max(climb(i as f64 / n as f64));
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    for (what, g) in [("forwards", fwd), ("reversed", back)] {
+        assert!((g - sampled).abs() <= 1e-9, "max |gamma| {g} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
+    }
+}
