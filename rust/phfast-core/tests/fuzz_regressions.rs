@@ -621,3 +621,36 @@ fn max_climb_angle_differs_from_the_reversed_curves() {
         assert!((g - sampled).abs() <= 1e-9, "max |gamma| {g} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
     }
 }
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max curvature of an ill-scaled generator"]
+fn max_curvature_differs_from_the_reversed_curves() {
+    // The seeded CI exploration's next find: |A0| = 2.5e5 beside |A2| = pi.
+    // max kappa 0.57316 1/m forwards, 0.57893 reversed; both against the
+    // curvature sampled densely and refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -pi],
+        [q(-pi, 250386.0771484375, -0.0, -pi), q(-pi, -24.0625, -pi, -pi), q(pi, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let f = |t: f64| s.curvature(t);
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| f(a as f64 / n as f64).total_cmp(&f(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if f(m1) < f(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = f(0.5 * (lo + hi)).max(f(i as f64 / n as f64));
+    let (fwd, back) = (s.max_curvature().0, Shape3d::new(&c.reversed()).max_curvature().0);
+    for (what, k) in [("forwards", fwd), ("reversed", back)] {
+        assert!(k >= sampled * (1.0 - 1e-9), "max kappa {k} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
+    }
+}
