@@ -654,3 +654,20 @@ fn max_curvature_differs_from_the_reversed_curves() {
         assert!(k >= sampled * (1.0 - 1e-9), "max kappa {k} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
     }
 }
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): a curvature peak near an end to 6e-9"]
+fn max_curvature_of_a_peak_near_an_end_to_6e_9() {
+    // The seeded CI exploration's third find (input in fuzz/open/spatial/,
+    // not replayed by the gate until fixed): max kappa 9104.246213 1/m
+    // forwards, 9104.246266 reversed (5.8e-9 relative; the rule is 1e-9).
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -33.1875, 33.75],
+        [q(-pi, -pi, -pi, 33.0625), q(-1.0, -60.0625, -pi, -pi), q(0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_curvature().0, Shape3d::new(&c.reversed()).max_curvature().0);
+    assert!((fwd - back).abs() <= 1e-9 * fwd.max(back), "max kappa {fwd} forwards, {back} reversed");
+}
