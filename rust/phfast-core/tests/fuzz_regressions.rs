@@ -537,3 +537,137 @@ fn sphere_clearance_misses_the_minimum_of_a_long_curve() {
     assert!(at < 0.1, "the branch and bound's point is {at} m away");
     assert!(exact.distance <= at + tol, "exact {exact:?}, a curve point {at} m away, tol {tol}");
 }
+
+#[test]
+fn distance_to_a_tiny_sphere_underflows_to_zero() {
+    // The fuzz input: a ball of radius 1.6e-314 m at z = 7.07e-258 m, the
+    // point at the origin. The local frame's scale came from |p - c|^2,
+    // which underflowed to 0: scale 1 and a distance of 0 (touching).
+    use phfast_core::obstacles3::{clearance3, Shape3};
+    let z = 7.066891876647628e-258;
+    let ball = Shape3::sphere([0.0, 0.0, z], 1.6143761117e-314).unwrap();
+    let d = ball.distance_to_point([0.0; 3]);
+    assert!((d - z).abs() <= 1e-12 * z, "distance {d:e}, expected {z:e}");
+    // The clearance of a curve through the origin, the same.
+    let cp = [[0.0, -z, 0.0], [0.0, -z / 2.0, 0.0], [0.0; 3], [0.0; 3], [0.0, z / 2.0, 0.0], [0.0, z, 0.0]];
+    let c = clearance3(&cp, &ball);
+    assert!(!c.intersects && (c.distance - z).abs() <= 1e-6 * z, "{c:?}");
+}
+
+#[test]
+#[ignore = "open in obstacles3/search.rs: a crossing's first entry 1.07 x the tolerance from the obstacle"]
+fn first_entry_of_a_flat_box_beyond_the_tolerance() {
+    // The fuzz input: a box 1.6e-107 m thin; the crossing is reported at a
+    // point 7.876e-8 m from it, the scene tolerance (the documented bound
+    // of the first entry's distance) being 7.385e-8 m.
+    use phfast_core::obstacles3::{clearance3, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp = [[e, e, e], [-41.25, e, e], [e, -61.25, -1.0], [1e-12, e, e], [e, e, e], [e, -61.25, e]];
+    let b =
+        Shape3::cuboid([6.283185307179586, -61.25, e], [41.9375, 28.5, 2.0 * 7.988266617489626e-108], 10.75).unwrap();
+    let c = clearance3(&cp, &b);
+    let tol = scene_tolerance(&cp, &b);
+    assert!(c.intersects, "{c:?}");
+    let here = b.distance_to_point(c.point);
+    assert!(here <= tol, "the first entry {c:?} is {here:e} m away, tol {tol:e}");
+}
+
+#[test]
+fn distance_from_a_nan_point_to_a_prism_is_nan_not_a_panic() {
+    // The fuzz input: a rounded triangular prism probed at (NaN, -112.5,
+    // -112.5); parry2d's polyline projection unwrapped a None.
+    use phfast_core::obstacles3::Shape3;
+    let tri = vec![c(-112.5, -112.5), c(-112.5, 31.5), c(31.0625, -61.875)];
+    let prism = Shape3::prism(tri, -127470.0556640625, -80.9375).unwrap().inflated(31.0625).unwrap();
+    assert!(prism.distance_to_point([f64::NAN, -112.5, -112.5]).is_nan());
+    assert!(prism.distance_to_point([f64::INFINITY, 0.0, 0.0]).is_nan());
+    let poly = phfast_core::geometry::PolygonShape::new(vec![c(0.0, 0.0), c(1.0, 0.0), c(0.0, 1.0)]).unwrap();
+    assert!(poly.distance_to_point(c(f64::NAN, 0.5)).is_nan());
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle of an ill-scaled generator"]
+fn max_climb_angle_differs_from_the_reversed_curves() {
+    // The fuzz input (the seeded CI exploration's, FUZZ_SEED=1): A1 = 1e9
+    // beside |A0| ~ 47 and |A2| = 0.125. max |gamma| 1.476239 forwards,
+    // 1.476133 reversed; both against the climb sampled from the
+    // Bernstein-form generator, refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -0.0],
+        [q(0.0, 33.125, -pi, 33.125), q(-pi, 1e9, -pi, 1e-162), q(-0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let climb = |t: f64| {
+        let a = c.a_at(t);
+        let d = a.sandwich(0);
+        d[2].atan2(d[0].hypot(d[1])).abs()
+    };
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| climb(a as f64 / n as f64).total_cmp(&climb(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if climb(m1) < climb(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = climb(0.5 * (lo + hi)).max(climb(i as f64 / n as f64));
+    let (fwd, back) = (Shape3d::new(&c).max_climb_angle().0, Shape3d::new(&c.reversed()).max_climb_angle().0);
+    for (what, g) in [("forwards", fwd), ("reversed", back)] {
+        assert!((g - sampled).abs() <= 1e-9, "max |gamma| {g} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
+    }
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max curvature of an ill-scaled generator"]
+fn max_curvature_differs_from_the_reversed_curves() {
+    // The seeded CI exploration's next find: |A0| = 2.5e5 beside |A2| = pi.
+    // max kappa 0.57316 1/m forwards, 0.57893 reversed; both against the
+    // curvature sampled densely and refined by golden section.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -pi],
+        [q(-pi, 250386.0771484375, -0.0, -pi), q(-pi, -24.0625, -pi, -pi), q(pi, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let f = |t: f64| s.curvature(t);
+    let n = 100_000;
+    let i = (0..=n).max_by(|&a, &b| f(a as f64 / n as f64).total_cmp(&f(b as f64 / n as f64))).unwrap();
+    let (mut lo, mut hi) = (((i as f64 - 1.0) / n as f64).max(0.0), ((i as f64 + 1.0) / n as f64).min(1.0));
+    for _ in 0..200 {
+        let (m1, m2) = (lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618);
+        if f(m1) < f(m2) {
+            lo = m1
+        } else {
+            hi = m2
+        }
+    }
+    let sampled = f(0.5 * (lo + hi)).max(f(i as f64 / n as f64));
+    let (fwd, back) = (s.max_curvature().0, Shape3d::new(&c.reversed()).max_curvature().0);
+    for (what, k) in [("forwards", fwd), ("reversed", back)] {
+        assert!(k >= sampled * (1.0 - 1e-9), "max kappa {k} {what}, sampled {sampled} (at t = {})", 0.5 * (lo + hi));
+    }
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): a curvature peak near an end to 6e-9"]
+fn max_curvature_of_a_peak_near_an_end_to_6e_9() {
+    // The seeded CI exploration's third find (input in fuzz/open/spatial/,
+    // not replayed by the gate until fixed): max kappa 9104.246213 1/m
+    // forwards, 9104.246266 reversed (5.8e-9 relative; the rule is 1e-9).
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -33.1875, 33.75],
+        [q(-pi, -pi, -pi, 33.0625), q(-1.0, -60.0625, -pi, -pi), q(0.125, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_curvature().0, Shape3d::new(&c.reversed()).max_curvature().0);
+    assert!((fwd - back).abs() <= 1e-9 * fwd.max(back), "max kappa {fwd} forwards, {back} reversed");
+}
