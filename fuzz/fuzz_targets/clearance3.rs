@@ -31,10 +31,6 @@ use phfast_core::obstacles3::{
     Solid,
 };
 
-/// Set to false once sphere_clearance_misses_the_minimum_of_a_long_curve passes.
-const OPEN_SPHERE_MISS: bool = true;
-/// Set to false once first_entry_of_a_flat_box_beyond_the_tolerance passes.
-const OPEN_ENTRY_TOL: bool = true;
 
 #[derive(Arbitrary, Debug)]
 struct Input {
@@ -66,14 +62,9 @@ fuzz_target!(|input: Input| {
 
     if let Solid::Sphere { .. } = shape.solid {
         let b = clearance3_bnb(&cp, &shape);
-        // Open (obstacles3/sphere.rs): on a curve 1e9 m long passing 0.09 m
-        // from a 1e-20 m ball the exact answer said 2.36 m (2.3 tol above
-        // the branch and bound's point); while open only the branch and
-        // bound side is checked: fuzz_regressions.rs::
-        // sphere_clearance_misses_the_minimum_of_a_long_curve (ignored).
-        let exact_over = if OPEN_SPHERE_MISS { 0.0 } else { cl.distance - b.distance };
+        // fuzz_regressions.rs::sphere_clearance_misses_the_minimum_of_a_long_curve.
         check!(
-            exact_over.max(b.distance - cl.distance) <= 2.0 * tol,
+            (cl.distance - b.distance).abs() <= 2.0 * tol,
             "sphere: exact {cl:?} vs branch and bound {b:?}, tol {tol:e}; {cp:?} vs {shape:?}"
         );
     }
@@ -104,12 +95,9 @@ fn check_clearance(cp: &Curve3, shape: &Shape3, tol: f64, what: &str) -> phfast_
     let here = shape.distance_to_point(cl.point);
     check!(!here.is_nan() && here >= 0.0, "distance_to_point(point) = {here}: {}", ctx());
     if cl.intersects {
-        // Open (obstacles3/search.rs): the first entry is documented within
-        // `tol` of the obstacle; found 1.07 tol (a box 1.6e-107 m thin);
-        // checked at 2 tol until fixed: fuzz_regressions.rs::
-        // first_entry_of_a_flat_box_beyond_the_tolerance (ignored).
-        let entry_tol = if OPEN_ENTRY_TOL { 2.0 * tol } else { tol };
-        check!(here <= entry_tol + slack, "a crossing whose point is {here:e} away: {}", ctx());
+        // The first entry is within `tol` of the obstacle (fuzz_regressions.rs::
+        // first_entry_of_a_flat_box_beyond_the_tolerance).
+        check!(here <= tol + slack, "a crossing whose point is {here:e} away: {}", ctx());
     } else {
         check!((here - cl.distance).abs() <= tol + slack, "the reported point is {here:e} away: {}", ctx());
     }

@@ -34,17 +34,10 @@ use phfast_core::spatial::frames::{frame, FrameKind};
 use phfast_core::spatial::{Shape, SpatialPH};
 use std::f64::consts::FRAC_PI_2;
 
-/// The climb angle is `asin(z' / sigma)` (metrics.rs): next to vertical
-/// flight an error `e` of the ratio is `sqrt(2 e)` rad of angle, and the
-/// power-form hodograph's cancellation makes `e` many ulps: allowed up to
-/// `e = 1e-13`, 4.5e-7 rad (found: 1.5e-8 and 9.2e-8 rad between a curve
-/// and its reverse; open: atan2 of `z'` and the horizontal speed would not
-/// lose the half; fuzz_regressions.rs::
-/// climb_angle_near_vertical_loses_half_the_digits, ignored).
-const CLIMB_ABS: f64 = 4.5e-7;
-
-/// Set to false once max_torsion_differs_from_the_reversed_curves passes.
-const OPEN_TORSION_MISS: bool = true;
+/// The climb angle is `atan2(z', |(x', y')|)` of `A(t) i A*(t)` (metrics.rs;
+/// it was `asin(z' / sigma)`, which lost half the digits next to vertical
+/// flight: fuzz_regressions.rs::climb_angle_near_vertical_loses_half_the_digits).
+const CLIMB_ABS: f64 = 1e-12;
 
 #[derive(Arbitrary, Debug)]
 struct Input {
@@ -77,15 +70,9 @@ fuzz_target!(|input: Input| {
 
     let shape = Shape::new(&curve);
     let regular = shape.is_regular();
-    if regular && stationary_end(&curve) {
-        // Open (metrics.rs, being rewritten): a curve whose generator
-        // vanishes at an end (A0 = 0 or A2 = 0, speed exactly 0 there) can
-        // read as regular, so max_torsion is finite for it and +inf for its
-        // reverse. rust/phfast-core/tests/fuzz_regressions.rs::
-        // a_stationary_end_point_is_singular (ignored until fixed); the
-        // other checks would only restate it.
-        return;
-    }
+    // A generator vanishing at an end is singular (the least speed from
+    // |A(t)|^2): fuzz_regressions.rs::a_stationary_end_point_is_singular.
+    check!(!(regular && stationary_end(&curve)), "a stationary end read as regular: {curve:?}");
     let mut ts = vec![0.0, 0.5, 1.0];
     ts.extend(input.probes.iter().map(|p| p.0));
 
@@ -103,18 +90,19 @@ fuzz_target!(|input: Input| {
         }
     }
 
+    // A small torsion is the cancellation of a triple product: its error is
+    // relative to the curve's bending, 1e-9 of (max kappa + 1 / length).
+    let tau_abs = if kmax.is_finite() && length > 0.0 { 1e-9 * (kmax + 1.0 / length) } else { 0.0 };
     let (tmax, tt) = shape.max_torsion();
     check!(!tmax.is_nan() && tmax >= 0.0 && (0.0..=1.0).contains(&tt), "max_torsion ({tmax}, {tt}) of {curve:?}");
     for &t in &ts {
         let tau = shape.torsion(t);
         check!(!tau.is_nan(), "torsion({t}) = NaN of {curve:?}");
-        // Open (metrics.rs): on a curve planar to round-off (max_torsion 0)
-        // torsion(t) is the ratio of two rounding noises, e.g. 3.9e24 1/m on
-        // a straight line; fuzz_regressions.rs::torsion_of_a_straight_line_is_zero
-        // (ignored until fixed).
+        // A planar curve (max_torsion 0) may twist at the rounding level;
+        // a straight one reads 0 (fuzz_regressions.rs::torsion_of_a_straight_line_is_zero).
         if tau.is_finite() && tmax != 0.0 {
             check!(
-                tau.abs() <= tmax * (1.0 + 1e-9),
+                tau.abs() <= tmax * (1.0 + 1e-9) + tau_abs,
                 "|torsion({t})| = {:e} above max_torsion {tmax:e} (at {tt}) of {curve:?}",
                 tau.abs()
             );
@@ -129,11 +117,9 @@ fuzz_target!(|input: Input| {
     for &t in &ts {
         let g = shape.climb_angle(t);
         check!(g.abs() <= FRAC_PI_2, "climb_angle({t}) = {g} of {curve:?}");
-        // Open (metrics.rs): with an exactly stationary end the maximum can
-        // miss an interior one (1.45e-5 against 1.99e-3 rad);
         // fuzz_regressions.rs::max_climb_angle_misses_an_interior_maximum.
         check!(
-            stationary_end(&curve) || g.abs() <= gmax * (1.0 + 1e-9) + CLIMB_ABS,
+            g.abs() <= gmax * (1.0 + 1e-9) + CLIMB_ABS,
             "|climb_angle({t})| = {g:e} above max {gmax:e} (at {tg}) of {curve:?}"
         );
     }
@@ -152,29 +138,14 @@ fuzz_target!(|input: Input| {
 
     // The maxima do not depend on the direction of travel.
     let back = Shape::new(&curve.reversed());
-    // Open (metrics.rs): next to an exactly stationary end the climb angle
-    // divides the power-form z' (rounding noise there) by a speed ~1e-20:
-    // pi/2 on a level line; fuzz_regressions.rs::
-    // climb_angle_next_to_a_stationary_end_is_noise (ignored until fixed).
-    // A small torsion is the cancellation of a triple product: its error is
-    // relative to the curve's bending, 1e-9 of (max kappa + 1 / length).
-    let tau_abs = if kmax.is_finite() && length > 0.0 { 1e-9 * (kmax + 1.0 / length) } else { 0.0 };
-    // Open (metrics.rs): with generator norms 1e4 or more apart the climb's
-    // peak can sit 1e-10 from an end and be lost there (1.476133 against
-    // 1.476239 rad sampled); fuzz_regressions.rs::
-    // max_climb_angle_differs_from_the_reversed_curves (ignored).
-    let climb_back = if stationary_end(&curve) || ill_scaled(&curve) { gmax } else { back.max_climb_angle().0 };
     for (what, a, b, abs) in [
-        // Open (metrics.rs / crit.rs): the same for the curvature (0.57316
-        // against 0.57893 1/m sampled, |A0| / |A2| = 8e4):
-        // fuzz_regressions.rs::max_curvature_differs_from_the_reversed_curves.
-        ("max_curvature", kmax, if ill_scaled(&curve) { kmax } else { back.max_curvature().0 }, 0.0),
-        // Open (metrics.rs / crit.rs): max_torsion can miss a sharp peak
-        // (8.99e4 against 9.04e4 1/m sampled; the reverse finds it), so the
-        // reversed torsion is not compared until that is fixed:
-        // fuzz_regressions.rs::max_torsion_differs_from_the_reversed_curves.
-        ("max_torsion", tmax, if OPEN_TORSION_MISS { tmax } else { back.max_torsion().0 }, tau_abs),
-        ("max_climb_angle", gmax, climb_back, CLIMB_ABS),
+        // Curves with a slow end (generator norms far apart, a stationary
+        // end) are taken in two halves (spatial/ends.rs): their maxima
+        // agree with the reversed curve's (fuzz_regressions.rs::
+        // max_curvature_differs_from_the_reversed_curves and the others).
+        ("max_curvature", kmax, back.max_curvature().0, 0.0),
+        ("max_torsion", tmax, back.max_torsion().0, tau_abs),
+        ("max_climb_angle", gmax, back.max_climb_angle().0, CLIMB_ABS),
     ] {
         check!(
             a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + abs,
@@ -195,13 +166,6 @@ fuzz_target!(|input: Input| {
         }
     }
 });
-
-/// True when the generator's non-zero coefficients differ by 1e4 or more in norm.
-fn ill_scaled(curve: &SpatialPH) -> bool {
-    let n: Vec<f64> = curve.a.iter().map(|q| q.norm_sqr().sqrt()).filter(|v| *v > 0.0).collect();
-    let (lo, hi) = n.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-    hi >= 1e4 * lo
-}
 
 /// True when the speed `|A(t)|^2` is exactly 0 at t = 0 or t = 1.
 fn stationary_end(curve: &SpatialPH) -> bool {

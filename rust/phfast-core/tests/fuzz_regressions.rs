@@ -333,7 +333,6 @@ fn polygon_vertex_at_min_positive_overflows_parry_binning() {
 use phfast_core::spatial::{Quat, Shape as Shape3d, SpatialPH};
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): a generator vanishing at t = 1 reads as regular"]
 fn a_stationary_end_point_is_singular() {
     // The fuzz input: A(t) = A0 (1-t)^2, so the speed |A|^2 is exactly 0 at
     // t = 1; `regular_speed` evaluates sigma(1) from the power form (1 - 4 +
@@ -351,7 +350,6 @@ fn a_stationary_end_point_is_singular() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
 fn climb_angle_near_vertical_loses_half_the_digits() {
     // The fuzz input (a near-vertical start): max |gamma| is 1.5707963118937354
     // forwards and pi/2 (the ratio rounded to 1) reversed, 1.5e-8 rad apart:
@@ -395,7 +393,6 @@ fn tangent_at_a_stationary_end_is_the_limit_direction() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): torsion(t) of a straight line is rounding noise"]
 fn torsion_of_a_straight_line_is_zero() {
     // The fuzz input: A(t) = A0 (1-t)^2 traces a straight line (r' is
     // A0 i A0* times (1-t)^4). max_torsion says 0 (planar to round-off) but
@@ -411,7 +408,6 @@ fn torsion_of_a_straight_line_is_zero() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): asin(z'/sigma) next to vertical flight"]
 fn climb_angle_near_vertical_loses_half_the_digits_2() {
     // The second fuzz input: pi/2 forwards, 1.5707962349379698 reversed
     // (9.2e-8 rad): the hodograph's cancellation costs more than an ulp.
@@ -430,7 +426,6 @@ fn climb_angle_near_vertical_loses_half_the_digits_2() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): climb angle next to a stationary end"]
 fn climb_angle_next_to_a_stationary_end_is_noise() {
     // The fuzz input: A(t) = A0 (1-t)^2, a straight line climbing at
     // 3.8e-4 rad, stopping at t = 1. max |gamma| is pi/2: at the roots of
@@ -467,7 +462,6 @@ fn a_small_torsion_is_exact_to_the_bending_scale() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle misses an interior maximum"]
 fn max_climb_angle_misses_an_interior_maximum() {
     // The fuzz input: A2 = 0 (the curve stops at t = 1). max |gamma| is
     // 1.4545e-5 (at t = 0) but |climb_angle(0.5)| = 1.6516e-5, and r' from
@@ -489,7 +483,6 @@ fn max_climb_angle_misses_an_interior_maximum() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max torsion misses the maximum"]
 fn max_torsion_differs_from_the_reversed_curves() {
     // The fuzz input (a regular curve, a sharp torsion peak): max |tau|
     // 8.9856e4 1/m forwards, 9.0394e4 reversed; the denser of the two must
@@ -521,7 +514,6 @@ fn max_torsion_differs_from_the_reversed_curves() {
 }
 
 #[test]
-#[ignore = "open in obstacles3/sphere.rs: the exact sphere clearance misses the minimum of a long curve"]
 fn sphere_clearance_misses_the_minimum_of_a_long_curve() {
     // The fuzz input: a curve reaching 1e9 m passes 0.086 m from a 1e-20 m
     // ball near t = 0.99992 (the branch and bound's point); the exact
@@ -555,7 +547,6 @@ fn distance_to_a_tiny_sphere_underflows_to_zero() {
 }
 
 #[test]
-#[ignore = "open in obstacles3/search.rs: a crossing's first entry 1.07 x the tolerance from the obstacle"]
 fn first_entry_of_a_flat_box_beyond_the_tolerance() {
     // The fuzz input: a box 1.6e-107 m thin; the crossing is reported at a
     // point 7.876e-8 m from it, the scene tolerance (the documented bound
@@ -586,7 +577,6 @@ fn distance_from_a_nan_point_to_a_prism_is_nan_not_a_panic() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs (being rewritten): max climb angle of an ill-scaled generator"]
 fn max_climb_angle_differs_from_the_reversed_curves() {
     // The fuzz input (the seeded CI exploration's, FUZZ_SEED=1): A1 = 1e9
     // beside |A0| ~ 47 and |A2| = 0.125. max |gamma| 1.476239 forwards,
@@ -623,7 +613,6 @@ fn max_climb_angle_differs_from_the_reversed_curves() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): max curvature of an ill-scaled generator"]
 fn max_curvature_differs_from_the_reversed_curves() {
     // The seeded CI exploration's next find: |A0| = 2.5e5 beside |A2| = pi.
     // max kappa 0.57316 1/m forwards, 0.57893 reversed; both against the
@@ -656,7 +645,6 @@ fn max_curvature_differs_from_the_reversed_curves() {
 }
 
 #[test]
-#[ignore = "open in spatial/metrics.rs / crit.rs (being rewritten): a curvature peak near an end to 6e-9"]
 fn max_curvature_of_a_peak_near_an_end_to_6e_9() {
     // The seeded CI exploration's third find (input in fuzz/open/spatial/,
     // not replayed by the gate until fixed): max kappa 9104.246213 1/m
@@ -670,4 +658,128 @@ fn max_curvature_of_a_peak_near_an_end_to_6e_9() {
     .unwrap();
     let (fwd, back) = (Shape3d::new(&c).max_curvature().0, Shape3d::new(&c.reversed()).max_curvature().0);
     assert!((fwd - back).abs() <= 1e-9 * fwd.max(back), "max kappa {fwd} forwards, {back} reversed");
+}
+
+#[test]
+fn curvature_next_to_a_slow_end_within_the_maximum() {
+    // The fuzz input (|A2| ~ 1e-6 against |A0|, |A1| ~ 10): the maximum is
+    // taken over two halves, the half at t = 1 in its own power form; the
+    // pointwise curvature there read 1.2e-9 above it while g = vec(A* A')
+    // came from the whole curve's power form (now from A, A' in Bernstein form).
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [0.0, -42.1875, 0.0625],
+        [
+            q(3.399752225764223, -3.6017960524453927, 3.3997522257642223, 3.6017960524453922),
+            q(8.432922917520397, 10.862415098799222, -10.25308838608585, 8.93407869834164),
+            q(5.438031487080527e-7, 8.392128070133388e-7, 0.0, 0.0),
+        ],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (kmax, _) = s.max_curvature();
+    for t in [0.0, 0.5, 1.0] {
+        assert!(s.curvature(t) <= kmax * (1.0 + 1e-9), "curvature({t}) = {:e} above {kmax:e}", s.curvature(t));
+    }
+    let back = Shape3d::new(&c.reversed()).max_curvature().0;
+    assert!((kmax - back).abs() <= 1e-9 * kmax, "{kmax:e} forwards, {back:e} reversed");
+}
+
+#[test]
+#[ignore = "open in obstacles3/search.rs: the branch and bound's budget runs out 4e13 m from a needle box"]
+fn far_needle_box_budget_out_reports_the_lower_bound() {
+    // The fuzz input (fuzz/open/clearance3/): a curve 1e9 m long, a box
+    // 1e9 x 1e-20 x 1e-20 m centred 4.1e13 m away. The tolerance is 4.1 m
+    // (1e-13 of the coordinates); the search runs out of nodes and returns
+    // its certified lower bound, 4 189 m below the distance of its point
+    // (never overstated, as documented, but not within the tolerance).
+    use phfast_core::obstacles3::{clearance3, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp = [[1e-300, e, e], [1e9, e, e], [e, e, e], [-61.25, e, e], [0.5, e, e], [-61.3125, e, e]];
+    let b = Shape3::cuboid([0.0, -41248865910784.0, -61.25], [1e9, 1e-20, 1e-20], 1e-20).unwrap();
+    let c = clearance3(&cp, &b);
+    let here = b.distance_to_point(c.point);
+    let tol = scene_tolerance(&cp, &b);
+    assert!((here - c.distance).abs() <= tol, "{c:?}: its point is {here:e} m away, tol {tol:e}");
+}
+
+#[test]
+fn max_torsion_of_a_sharp_peak_where_the_power_form_cancels() {
+    // The fuzz input: a sharp turn (curvature 516 1/m) with a torsion peak at
+    // t = 0.87636 where the degree-13 power form's terms cancel (its rounding
+    // bound 1.5e-5 above its values): the root came out at 0.87628 and max
+    // |tau| 9e-6 low forwards (the reversed curve had it right). The root's
+    // value is now probed within its parameter uncertainty and the curve
+    // taken in halves when it could move.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -pi],
+        [q(1.125, -pi, -pi, -pi), q(-pi, 1.125, -0.0625, -0.0625), q(0.9375, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let (fwd, back) = (Shape3d::new(&c).max_torsion().0, Shape3d::new(&c.reversed()).max_torsion().0);
+    assert!((fwd - back).abs() <= 1e-9 * fwd, "max |tau| {fwd:e} forwards, {back:e} reversed");
+    assert!((fwd - 942.3107108853).abs() <= 1e-9 * fwd, "{fwd}");
+}
+
+#[test]
+fn torsion_next_to_a_slow_end_within_the_maximum() {
+    // The fuzz input (|A2| ~ 1e-6): torsion(1) from the whole curve's power
+    // form read 1.57e19 1/m, above the maximum over the halves (4.8e18);
+    // r', r'', r''' now come from A, A', A'' in Bernstein form.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let c = SpatialPH::new(
+        [0.0, -42.1875, 0.0625],
+        [
+            q(3.540178622206745, -3.470475818836641, 3.3217671096075154, 3.680072058505),
+            q(8.279870020503953, 10.798939258291782, -10.217779240712517, 8.839601495267818),
+            q(5.360334572794392e-7, 8.441967381345723e-7, 0.0, 0.0),
+        ],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (tmax, _) = s.max_torsion();
+    for t in [0.0, 0.5, 1.0] {
+        assert!(s.torsion(t).abs() <= tmax * (1.0 + 1e-9), "torsion({t}) = {:e} above {tmax:e}", s.torsion(t));
+    }
+}
+
+#[test]
+fn twist_at_a_slow_end_is_not_planar() {
+    // The fuzz input: |A1| = 1.2e5 against |A0| = 6.3, |A2| = 0.56. The
+    // torsion at t = 1 is 2 681 542 1/m (mpmath, from the generator); the
+    // half at that end was judged planar by a global scale (its torsion
+    // numerator small against sigma^3) and max |tau| read 1 710.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -pi],
+        [q(-pi, -pi, -pi, -pi), q(-pi, 119314.0771484375, -0.0, -pi), q(-0.5625, 0.0, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (tmax, _) = s.max_torsion();
+    assert!((tmax - 2681542.03567).abs() <= 1e-5 * tmax, "max |tau| {tmax:e}");
+    assert!(s.torsion(1.0).abs() <= tmax * (1.0 + 1e-9));
+}
+
+#[test]
+#[ignore = "open in spatial/metrics.rs: a twist confined to the last 1e-9 of t (generator norms 1e10 apart)"]
+fn twist_in_the_last_1e_9_of_a_generator_1e10_apart() {
+    // The fuzz input (fuzz/open/spatial/): |A1| = 1e9 against |A2| = 0.125;
+    // the speed spans 1e19 and the curve twists only within 1e-9 of t = 1:
+    // torsion(1) = -4330.37 1/m (mpmath, from the generator), max |tau|
+    // reads 5.8e-5 (at t = 0). The halves of spatial/ends.rs are not enough
+    // at this dynamic range.
+    let q = |w, x, y, z| Quat::new(w, x, y, z);
+    let pi = std::f64::consts::PI;
+    let c = SpatialPH::new(
+        [-pi, -pi, -0.0],
+        [q(0.0, 33.125, -pi, 33.125), q(-pi, 1e9, -1.0, 1e-162), q(1e-12, 0.125, 0.0, 0.0)],
+    )
+    .unwrap();
+    let s = Shape3d::new(&c);
+    let (tmax, _) = s.max_torsion();
+    assert!(tmax >= 4330.0, "max |tau| {tmax:e}, torsion(1) = {:e}", s.torsion(1.0));
 }

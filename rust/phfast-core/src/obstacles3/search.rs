@@ -125,14 +125,25 @@ pub(crate) fn first_entry(f: &Local) -> Found {
     let mut nodes = 0;
     while let Some((cp, t0, depth)) = stack.pop() {
         nodes += 1;
-        if f.point_distance(&cp[0]) == 0.0 {
+        let d0 = f.point_distance(&cp[0]);
+        if d0 == 0.0 {
             return Found { distance: 0.0, t: t0, intersects: true };
         }
         if nodes < MAX_NODES && f.lower_bound(&cp, f64::MIN_POSITIVE) > 0.0 {
             continue;
         }
+        // Every point of the piece is within `spread` of its start (the
+        // hull): farther than that from the obstacle, the piece is clear;
+        // otherwise a piece within the tolerance starts within it too (the
+        // clearance3 fuzz target's find: on a box 1.6e-107 m thin the search
+        // budget ran out and a piece starting 1.07 x the tolerance away was
+        // returned; the test is certified, so it holds past the budget).
         let spread = cp.iter().map(|p| dist(p, &cp[0])).fold(0.0, f64::max);
-        if spread <= f.tol || depth >= MAX_DEPTH || nodes >= MAX_NODES {
+        if d0 > spread {
+            continue;
+        }
+        // Past the budget only this cheap test prunes, up to a hard cap.
+        if spread <= f.tol || depth >= MAX_DEPTH || nodes >= 4 * MAX_NODES {
             return Found { distance: 0.0, t: t0, intersects: true };
         }
         let (l, r) = halves(&cp);

@@ -126,23 +126,29 @@ pub fn critical_points<const K: usize>(c: &[f64; K]) -> Crit {
 /// from `best` (value, t): a sign change of direction `dir` isolated in
 /// `(u0, u1)` is refined only when `wanted(dir, u0, u1)`, then `accept(t,
 /// dir)` evaluates the objective there (`None` where it cannot be a
-/// maximum).
+/// maximum). Returns how well the accepted maxima are known: the largest
+/// relative change of the objective within a root's parameter uncertainty
+/// (Horner's rounding bound of `m` over `|m'|`: a root of a power form
+/// whose terms cancel there is known only that well), probed at both
+/// sides; the caller takes the curve in halves ([`super::ends`]) when it
+/// is too large.
 pub fn max_by_critical_points<const K: usize>(
     m: &[f64; K],
     wanted: impl Fn(i8, f64, f64) -> bool,
     accept: &mut impl FnMut(f64, i8) -> Option<f64>,
     best: &mut (f64, f64),
-) {
+) -> f64 {
     const { assert!(K >= 2 && K <= CRIT_MAX_COEFFS) };
     let scale = m.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     if scale == 0.0 || !scale.is_finite() {
-        return;
+        return 0.0;
     }
     let mb = bernstein(m);
     let bscale = mb.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     let abs_sum = m.iter().map(|v| v.abs()).sum();
-    let ctx = Ctx { p: m, scale: bscale, abs_sum, wanted };
+    let ctx = Ctx { p: m, scale: bscale, abs_sum, wanted, worst: std::cell::Cell::new(0.0) };
     ctx.isolate(&mb, 0.0, 1.0, 0, accept, best);
+    ctx.worst.get()
 }
 
 struct Ctx<'a, W, const K: usize> {
@@ -151,6 +157,9 @@ struct Ctx<'a, W, const K: usize> {
     /// `sum |p_k|`: Horner's rounding bound on [0, 1] is below `2 K eps` times it.
     abs_sum: f64,
     wanted: W,
+    /// The largest relative change of the objective within an accepted
+    /// root's parameter uncertainty so far.
+    worst: std::cell::Cell<f64>,
 }
 
 /// Where the control polygon of `b` (one sign change) first crosses zero,
@@ -191,7 +200,25 @@ impl<W: Fn(i8, f64, f64) -> bool, const K: usize> Ctx<'_, W, K> {
             let dir = if f0 < 0.0 { 1 } else { -1 };
             if (self.wanted)(dir, u0, u1) {
                 let t = self.newton(u0, u1, f0 < 0.0, crossing(b));
-                take(t, dir, best);
+                if let Some(v) = accept(t, dir) {
+                    // The objective one parameter uncertainty either side:
+                    // how much the value could move (relative).
+                    // Below 1e-10 the change, about (dt / width)^2 of the
+                    // value, stays under 1e-10 for any peak wider than 1e-5
+                    // in t; not probed (each probe is an objective evaluation).
+                    let dt = self.uncertainty(t);
+                    if dt > 1e-10 {
+                        let (a, c) = (accept((t - dt).max(u0), dir), accept((t + dt).min(u1), dir));
+                        let moved = match (a, c) {
+                            (Some(a), Some(c)) => (a - v).abs().max((c - v).abs()) / v.abs().max(f64::MIN_POSITIVE),
+                            _ => f64::INFINITY,
+                        };
+                        self.worst.set(self.worst.get().max(moved));
+                    }
+                    if v > best.0 {
+                        *best = (v, t);
+                    }
+                }
             }
             return;
         }
@@ -213,6 +240,23 @@ impl<W: Fn(i8, f64, f64) -> bool, const K: usize> Ctx<'_, W, K> {
             }
         }
         self.isolate(&r, mid, u1, depth + 1, accept, best);
+    }
+
+    /// Horner's rounding bound of `p` at `t` over `|p'(t)|`: how well a
+    /// root found at `t` is known (`+inf` where `p'` vanishes).
+    fn uncertainty(&self, t: f64) -> f64 {
+        let (mut v, mut d, mut bound) = (0.0f64, 0.0f64, 0.0f64);
+        for &ci in self.p.iter().rev() {
+            d = d * t + v;
+            v = v * t + ci;
+            bound = bound * t + v.abs();
+        }
+        let dt = 2.0 * f64::EPSILON * bound / d.abs();
+        if dt.is_nan() {
+            f64::INFINITY
+        } else {
+            dt
+        }
     }
 
     /// Whether `v = p(t)` is within Horner's rounding bound (the value is

@@ -19,8 +19,7 @@
 
 use super::crit::max_by_critical_points;
 use super::curve::SpatialPH;
-use super::quat::{cross3, dot3, Quat};
-use super::roots::roots_unit;
+use super::quat::{add3, cross3, dot3, norm3, scale3, sub3, vec_i, Quat, V3};
 use crate::quadrature;
 
 /// Relative tolerance of the bending-energy quadrature.
@@ -30,30 +29,19 @@ pub const ENERGY_REL_TOL: f64 = 1e-13;
 /// to round-off there: torsion 0.
 pub const STRAIGHT_G_PERP: f64 = 1e-200;
 
+/// A maximum whose value could move by more than this (relative) within
+/// its critical point's parameter uncertainty ([`max_by_critical_points`])
+/// is taken again over the two halves of [`super::ends`], each in a power
+/// form centred at its end.
+pub const ROOT_VALUE_RTOL: f64 = 1e-11;
+
+/// Relative volume of three control-polygon legs below which they are
+/// coplanar ([`is_planar`]).
+pub const PLANAR_RTOL: f64 = 1e-13;
+
 /// A curve counts as singular (a stationary point: unbounded curvature)
 /// when `min sigma < SINGULAR_SPEED_RATIO * max |A_k|^2` on [0, 1].
 pub const SINGULAR_SPEED_RATIO: f64 = 1e-18;
-
-fn pmul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut r = vec![0.0; a.len() + b.len() - 1];
-    for (i, &x) in a.iter().enumerate() {
-        for (j, &y) in b.iter().enumerate() {
-            r[i + j] += x * y;
-        }
-    }
-    r
-}
-
-fn padd(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut r = vec![0.0; a.len().max(b.len())];
-    for (i, &x) in a.iter().enumerate() {
-        r[i] += x;
-    }
-    for (i, &y) in b.iter().enumerate() {
-        r[i] += y;
-    }
-    r
-}
 
 /// `a b` into a fixed array (`M >= A + B - 1`); the sizes are constants
 /// so the products unroll.
@@ -72,17 +60,6 @@ fn mul_into<const A: usize, const B: usize, const M: usize>(a: &[f64; A], b: &[f
 fn derivative<const A: usize, const D: usize>(a: &[f64; A]) -> [f64; D] {
     const { assert!(D + 1 == A) };
     std::array::from_fn(|k| a[k + 1] * (k + 1) as f64)
-}
-
-fn pscale(a: &[f64], s: f64) -> Vec<f64> {
-    a.iter().map(|x| x * s).collect()
-}
-
-fn pder(a: &[f64]) -> Vec<f64> {
-    if a.len() <= 1 {
-        return vec![0.0];
-    }
-    (1..a.len()).map(|k| a[k] * k as f64).collect()
 }
 
 fn eval(c: &[f64], t: f64) -> f64 {
@@ -165,9 +142,17 @@ impl Shape {
         Shape { norm, k2: k * k, sigma, g, r, n, h, regular, curve: *c, skewed }
     }
 
-    /// `|g_perp(t)|` of the normalised curve.
+    /// `|g_perp(t)|` of the normalised curve, `g = vec(A* A')` from `A(t)`
+    /// and `A'(t)` in Bernstein form: next to a slow end the power form's
+    /// terms cancel (the spatial fuzz target's find: a curvature at t = 1
+    /// 1.2e-9 above the maximum taken over the halves).
     fn g_perp(&self, t: f64) -> f64 {
-        let (y, z) = (eval(&self.g[1], t), eval(&self.g[2], t));
+        let [a0, a1, a2] = self.norm.a;
+        let s = 1.0 - t;
+        let a = a0.scale(s * s) + a1.scale(2.0 * s * t) + a2.scale(t * t);
+        let da = (a1 - a0).scale(2.0 * s) + (a2 - a1).scale(2.0 * t);
+        let g = (a.conj() * da).vector();
+        let (y, z) = (g[1], g[2]);
         let n2 = y * y + z * z;
         // The normalised curve's values are O(1): the plain root unless
         // the squares under- or overflow.
@@ -176,6 +161,12 @@ impl Shape {
         } else {
             y.hypot(z)
         }
+    }
+
+    /// `|g_perp(t)|` from the power form of `g` (the generator's products
+    /// `b_i* b_j`, exact cancellations kept: exactly 0 on a straight line).
+    fn g_perp_power(&self, t: f64) -> f64 {
+        eval(&self.g[1], t).hypot(eval(&self.g[2], t))
     }
 
     /// Curvature (1/m, >= 0); `+inf` where the speed vanishes.
@@ -196,18 +187,22 @@ impl Shape {
     /// (`r' x r'' = 0`: the torsion is undefined there and no twist is
     /// reported), `+-inf` where the speed vanishes.
     pub fn torsion(&self, t: f64) -> f64 {
-        let (mut d1, mut d2, mut d3) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-        for i in 0..3 {
-            let h = &self.h[i];
-            d1[i] = eval(h, t);
-            d2[i] = (((4.0 * h[4]) * t + 3.0 * h[3]) * t + 2.0 * h[2]) * t + h[1];
-            d3[i] = ((12.0 * h[4]) * t + 6.0 * h[3]) * t + 2.0 * h[2];
-        }
-        // |r' x r''| = 2 sigma |g_perp|, g from the generator's products:
-        // 0 on a straight stretch up to subnormal rounding (normalised
+        // The derivatives from A, A', A'' in Bernstein form (accurate next to
+        // a slow end, where the power-form hodograph's terms cancel):
+        // r' = A i A*, r'' = 2 vec(A' i A*), r''' = 2 vec(A'' i A*) + 2 A' i A'*.
+        let [a0, a1, a2] = self.norm.a;
+        let s = 1.0 - t;
+        let a = a0.scale(s * s) + a1.scale(2.0 * s * t) + a2.scale(t * t);
+        let da = (a1 - a0).scale(2.0 * s) + (a2 - a1).scale(2.0 * t);
+        let dda = (a0 - a1.scale(2.0) + a2).scale(2.0);
+        let d1 = vec_i(a, a);
+        let d2 = scale3(vec_i(da, a), 2.0);
+        let d3 = add3(scale3(vec_i(dda, a), 2.0), scale3(vec_i(da, da), 2.0));
+        // |r' x r''| = 2 sigma |g_perp|, g from the generator's products in
+        // power form: 0 on a straight stretch up to subnormal rounding (normalised
         // units, generator ~ 1), where the cross product of the power-form
         // derivatives is rounding noise.
-        if self.g_perp(t) <= STRAIGHT_G_PERP {
+        if self.g_perp_power(t) <= STRAIGHT_G_PERP {
             return 0.0;
         }
         let c = cross3(d1, d2);
@@ -242,15 +237,17 @@ impl Shape {
 
     /// Exact max |kappa| (1/m) and a parameter where it is attained.
     pub fn max_curvature(&self) -> (f64, f64) {
-        if self.skewed {
-            return super::ends::two_sided(&self.curve, |s| s.max_curvature_direct());
+        let (best, dt) = if self.skewed { ((0.0, 0.0), f64::INFINITY) } else { self.max_curvature_direct() };
+        if dt > ROOT_VALUE_RTOL {
+            return super::ends::two_sided(&self.curve, |s| s.max_curvature_direct().0);
         }
-        self.max_curvature_direct()
+        best
     }
 
-    fn max_curvature_direct(&self) -> (f64, f64) {
+    /// The maximum and how well it is known ([`max_by_critical_points`]).
+    fn max_curvature_direct(&self) -> ((f64, f64), f64) {
         if !self.is_regular() {
-            return (f64::INFINITY, self.least_speed());
+            return ((f64::INFINITY, self.least_speed()), 0.0);
         }
         // kappa^2 = 4 k^4 R / sigma^4: kappa' has the sign of
         // m = R' sigma - 4 R sigma' (degree 7); its maxima are where m falls.
@@ -263,28 +260,28 @@ impl Shape {
             best = (end, 1.0);
         }
         let mut accept = |t: f64, _: i8| Some(self.curvature(t));
-        max_by_critical_points(&m, |dir, _, _| dir <= 0, &mut accept, &mut best);
-        best
+        let dt = max_by_critical_points(&m, |dir, _, _| dir <= 0, &mut accept, &mut best);
+        (best, dt)
     }
 
     /// Exact max |tau| (1/m) and a parameter where it is attained; `+inf`
     /// when the curve has a point of zero curvature (or of zero speed)
     /// where it twists.
     pub fn max_torsion(&self) -> (f64, f64) {
-        if self.skewed {
-            return super::ends::two_sided(&self.curve, |s| s.max_torsion_direct());
+        let (best, dt) = if self.skewed { ((0.0, 0.0), f64::INFINITY) } else { self.max_torsion_direct() };
+        if dt > ROOT_VALUE_RTOL {
+            return super::ends::two_sided(&self.curve, |s| s.max_torsion_direct().0);
         }
-        self.max_torsion_direct()
+        best
     }
 
-    fn max_torsion_direct(&self) -> (f64, f64) {
-        let nscale = self.n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let sscale = self.sigma.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if nscale <= 1e-13 * sscale.powi(3).max(f64::MIN_POSITIVE) {
-            return (0.0, 0.0); // planar to round-off
+    /// The maximum and how well it is known ([`max_by_critical_points`]).
+    fn max_torsion_direct(&self) -> ((f64, f64), f64) {
+        if is_planar(&self.norm) {
+            return ((0.0, 0.0), 0.0); // planar to round-off
         }
         if !self.is_regular() {
-            return (f64::INFINITY, self.least_speed());
+            return ((f64::INFINITY, self.least_speed()), 0.0);
         }
         // A zero of R (an inflection) with N != 0 there: unbounded.
         let rscale = self.r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -301,7 +298,7 @@ impl Shape {
         if rb.iter().any(|&v| !(v > 1e-20 * rscale)) {
             let rmin = least_quartic(r, |t| self.g_perp(t).powi(2));
             if rmin.0 <= 1e-24 * rscale {
-                return (f64::INFINITY, rmin.1);
+                return ((f64::INFINITY, rmin.1), 0.0);
             }
         }
         // tau = k^2 N / (4 sigma^2 R): tau' has the sign of
@@ -342,8 +339,8 @@ impl Shape {
             0
         };
         let wanted = |dir: i8, _: f64, _: f64| sign == 0 || (dir < 0) == (sign > 0);
-        max_by_critical_points(&m, wanted, &mut accept, &mut best);
-        best
+        let dt = max_by_critical_points(&m, wanted, &mut accept, &mut best);
+        (best, dt)
     }
 
     /// Bending energy `integral kappa^2 ds` (1/m) with the quadrature's
@@ -361,55 +358,28 @@ impl Shape {
         let q = quadrature::integrate(f, 0.0, 1.0, rel_tol, 0.0, 4096);
         (q.value * self.k2, q.error_bound * self.k2)
     }
+}
 
-    /// Climb (flight-path) angle `asin(z' / sigma)` (rad, up positive),
-    /// computed as `atan2(z', |(x', y')|)` from `r'(t) = A(t) i A*(t)` with
-    /// the generator in Bernstein form: every digit next to vertical flight
-    /// (where `asin` of a ratio next to 1 keeps half of them) and next to a
-    /// stationary point (where the power-form hodograph is rounding noise);
-    /// at a stationary point the limit direction.
-    pub fn climb_angle(&self, t: f64) -> f64 {
-        let mut d = self.norm.a_at(t).sandwich(0);
-        if d == [0.0; 3] || !d.iter().all(|v| v.is_finite()) {
-            d = self.norm.tangent(t);
-        }
-        d[2].atan2(d[0].hypot(d[1]))
-    }
-
-    /// Exact max |gamma| (rad) and a parameter where it is attained.
-    pub fn max_climb_angle(&self) -> (f64, f64) {
-        if self.skewed {
-            return super::ends::two_sided(&self.curve, |s| s.max_climb_angle_direct());
-        }
-        self.max_climb_angle_direct()
-    }
-
-    fn max_climb_angle_direct(&self) -> (f64, f64) {
-        let z1 = self.h[2].to_vec();
-        let m = padd(&pmul(&pder(&z1), &self.sigma), &pscale(&pmul(&z1, &pder(&self.sigma)), -1.0));
-        let mut best = best_of(&m, |t| self.climb_angle(t).abs());
-        if !self.is_regular() {
-            // At a stationary point the direction is the limit: included.
-            let t = self.least_speed();
-            let g = self.climb_angle(t).abs();
-            if g > best.0 {
-                best = (g, t);
+/// Whether the curve is planar to round-off: every triple of its control
+/// polygon's legs spans a volume below [`PLANAR_RTOL`] of the product of
+/// their lengths (scale-free per triple: a global scale missed the twist
+/// at a slow end, where the torsion numerator is small in absolute terms
+/// but the torsion is not; a spatial fuzz find).
+fn is_planar(c: &SpatialPH) -> bool {
+    let p = c.control_points();
+    let legs: [V3; 5] = std::array::from_fn(|k| sub3(p[k + 1], p[k]));
+    let norms = legs.map(norm3);
+    for i in 0..5 {
+        for j in i + 1..5 {
+            for k in j + 1..5 {
+                let scale = norms[i] * norms[j] * norms[k];
+                if scale > 0.0 && dot3(cross3(legs[i], legs[j]), legs[k]).abs() > PLANAR_RTOL * scale {
+                    return false;
+                }
             }
         }
-        best
     }
-
-    /// The exact check `z'^2 - sin^2(gamma_max) sigma^2 <= 0` on [0, 1]:
-    /// the polynomial's maximum over `max sigma_k^2` (<= 0 when the bound
-    /// holds) and where it is attained.
-    pub fn climb_excess(&self, gamma_max: f64) -> (f64, f64) {
-        let z1 = self.h[2].to_vec();
-        let s2 = gamma_max.sin().powi(2);
-        let f = padd(&pmul(&z1, &z1), &pscale(&pmul(&self.sigma, &self.sigma), -s2));
-        let scale = self.sigma.iter().fold(0.0f64, |m, v| m.max(v.abs())).powi(2);
-        let (v, t) = best_of(&pder(&f), |t| eval(&f, t));
-        (v / scale, t)
-    }
+    true
 }
 
 /// Whether `sigma > SINGULAR_SPEED_RATIO max |A_k|^2` on [0, 1]: at once
@@ -438,17 +408,8 @@ fn least_quartic(p: &[f64; 5], f: impl Fn(f64) -> f64) -> (f64, f64) {
     (-neg.0, neg.1)
 }
 
-/// The largest `f` over the ends and the roots of `m` in [0, 1].
-fn best_of(m: &[f64], f: impl Fn(f64) -> f64) -> (f64, f64) {
-    let mut best = (f(0.0), 0.0);
-    for t in roots_unit(m).into_iter().chain([1.0]) {
-        let v = f(t);
-        if v > best.0 {
-            best = (v, t);
-        }
-    }
-    best
-}
+#[path = "metrics_climb.rs"]
+mod climb;
 
 #[cfg(test)]
 #[path = "metrics_tests.rs"]
