@@ -10,12 +10,15 @@ larger pointwise cap at its two ends (or after ``MAX_DEPTH`` halvings).
 A cell's max |kappa| is exact: its curve piece's generators (the blossom of
 the segment's quadratic generator w, times sqrt(t1 - t0); the same curve as
 ``sub_curve(t0, t1)``) go to the core's root-based maximum, all cells of one
-refinement level in one batch call.
+refinement level in one batch call. The spatial cells
+(:mod:`phfast.flight.cells3`) are the same cells with the spatial kernel.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -23,9 +26,15 @@ import numpy.typing as npt
 from .. import args
 from .._core import PHQuintic, QuinticBatch
 
-__all__ = ["BASE_CELLS", "REFINE_RTOL", "MAX_DEPTH", "MAX_CELLS", "cell_max_curvature", "profile_cells"]
+__all__ = ["BASE_CELLS", "REFINE_RTOL", "MAX_DEPTH", "MAX_CELLS", "Kernel", "cell_max_curvature", "planar_kernel",
+           "profile_cells"]
 
 F64 = npt.NDArray[np.float64]
+IDX = npt.NDArray[np.intp]
+#: ``(kmax, kappa)``: ``kmax(idx, t0, t1)`` the exact max |kappa| (1/m) of
+#: the pieces ``[t0, t1]`` of segments ``idx`` (one core batch call);
+#: ``kappa(idx, t)`` |kappa| (1/m) at parameters ``t`` (the refinement rule).
+Kernel = tuple[Callable[[IDX, F64, F64], F64], Callable[[IDX, F64], F64]]
 
 #: Cells of the base grid over the whole path (more at segment breakpoints).
 BASE_CELLS = 64
@@ -66,7 +75,14 @@ def _abs_curvature(w: npt.NDArray[np.complex128], t: F64) -> F64:
         return np.asarray(2 * np.abs((np.conj(z) * dz).imag) / np.abs(z) ** 4, dtype=float)
 
 
-def _base_cells(segs: list[PHQuintic]) -> tuple[npt.NDArray[np.intp], F64, F64]:
+def planar_kernel(segs: Sequence[PHQuintic]) -> Kernel:
+    """The kernel of planar segments (their generators w)."""
+    wseg = np.array([q.w for q in segs], dtype=complex)
+    return (lambda idx, t0, t1: cell_max_curvature(wseg[idx], t0, t1),
+            lambda idx, t: _abs_curvature(wseg[idx], t))
+
+
+def _base_cells(segs: Sequence[Any]) -> tuple[npt.NDArray[np.intp], F64, F64]:
     total = sum(q.length for q in segs)
     idx, t0, t1 = [], [], []
     for j, q in enumerate(segs):  # per segment, vectorised inside
@@ -82,23 +98,25 @@ def _base_cells(segs: list[PHQuintic]) -> tuple[npt.NDArray[np.intp], F64, F64]:
     return np.concatenate(idx), np.concatenate(t0), np.concatenate(t1)
 
 
-def profile_cells(segs: list[PHQuintic], offsets: F64, lat: float | None, v_max: float) -> tuple[F64, F64]:
+def profile_cells(segs: Sequence[Any], offsets: F64, lat: float | None, v_max: float,
+                  kernel: Kernel | None = None) -> tuple[F64, F64]:
     """Cell knots ``s`` (m) and the cells' exact max |kappa| (1/m), in order;
     ``offsets`` (m) are the path's breakpoints (segment start arc lengths and
-    the length), which the knots include exactly."""
-    wseg = np.array([q.w for q in segs], dtype=complex)
+    the length), which the knots include exactly. ``segs`` have ``length``,
+    ``param_at_length`` and ``arc_length``; ``kernel`` gives their
+    curvatures (default: :func:`planar_kernel`)."""
+    kmax_of, kappa_of = planar_kernel(segs) if kernel is None else kernel
     idx, t0, t1 = _base_cells(segs)
     done: list[tuple[npt.NDArray[np.intp], F64, F64, F64]] = []
     for depth in range(MAX_DEPTH + 1):
-        w = wseg[idx]
-        kmax = cell_max_curvature(w, t0, t1)
+        kmax = kmax_of(idx, t0, t1)
         if lat is None or depth == MAX_DEPTH:
             done.append((idx, t0, t1, kmax))
             break
         with np.errstate(divide="ignore"):
             cap = np.minimum(v_max, np.sqrt(lat / kmax))
-            p0 = np.minimum(v_max, np.sqrt(lat / _abs_curvature(w, t0)))
-            p1 = np.minimum(v_max, np.sqrt(lat / _abs_curvature(w, t1)))
+            p0 = np.minimum(v_max, np.sqrt(lat / kappa_of(idx, t0)))
+            p1 = np.minimum(v_max, np.sqrt(lat / kappa_of(idx, t1)))
         split = cap < (1 - REFINE_RTOL) * np.maximum(p0, p1)
         keep = ~split
         done.append((idx[keep], t0[keep], t1[keep], kmax[keep]))

@@ -15,7 +15,9 @@ gives the time-optimal law for the per-cell caps; the points inside a cell
 where the law switches (reaches the cap, leaves it, or turns from
 accelerating to braking) are inserted as knots, so that the law is exact, not
 rounded to the grid: on a straight path it is the closed-form trapezoidal or
-triangular law.
+triangular law. A spatial path (``SpatialPHPath``, ``SpatialPHQuintic``)
+has the same law on the same cells, their exact max |kappa| from the
+spatial core batch (:mod:`phfast.flight.cells3`).
 """
 
 from __future__ import annotations
@@ -28,13 +30,16 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import args
-from .._core import PHPath, PHQuintic
+from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
-from .cells import profile_cells
+from .cells import Kernel, planar_kernel, profile_cells
+from .cells3 import max_curvature_param3, spatial_kernel
 
 __all__ = ["G0", "SpeedLimits", "SpeedProfile", "speed_profile"]
 
 F64 = npt.NDArray[np.float64]
+AnyPath = PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic
+AnySegment = PHQuintic | SpatialPHQuintic
 
 #: Standard gravity (m/s^2).
 G0 = 9.80665
@@ -87,19 +92,36 @@ class SpeedLimits:
         return None if self.bank_max is None else self.g * math.tan(self.bank_max)
 
 
-def _segments(path: Any, name: str = "path") -> list[PHQuintic]:
-    if isinstance(path, PHQuintic):
+def _segments(path: Any, name: str = "path") -> list[AnySegment]:
+    if isinstance(path, (PHQuintic, SpatialPHQuintic)):
         return [path]
-    if isinstance(path, PHPath):
-        return path.segments
-    raise TypeError(f"{name} must be a PHPath or a PHQuintic, got {args.describe(path)}")
+    if isinstance(path, (PHPath, SpatialPHPath)):
+        return list(path.segments)
+    raise TypeError(f"{name} must be a PHPath, a PHQuintic, a SpatialPHPath or a SpatialPHQuintic, "
+                    f"got {args.describe(path)}")
 
 
-def _breakpoints(path: PHPath | PHQuintic) -> F64:
-    """Arc lengths (m) of the segment ends, the path's own (its length last)."""
-    if isinstance(path, PHQuintic):
+def _breakpoints(path: AnyPath) -> F64:
+    """Arc lengths (m) of the segment ends, the path's own (its length last;
+    a spatial path's: the cumulative segment lengths, as
+    :func:`phfast.flight.spatial.locate` takes them)."""
+    if isinstance(path, (PHQuintic, SpatialPHQuintic)):
         return np.array([0.0, path.length])
+    if isinstance(path, SpatialPHPath):
+        b = np.concatenate([[0.0], np.cumsum([q.length for q in path.segments])])
+        b[-1] = path.length
+        return b
     return np.asarray(path.breakpoints, dtype=float)
+
+
+def _kernel(segs: list[AnySegment]) -> Kernel:
+    if isinstance(segs[0], SpatialPHQuintic):
+        return spatial_kernel([q for q in segs if isinstance(q, SpatialPHQuintic)])
+    return planar_kernel([q for q in segs if isinstance(q, PHQuintic)])
+
+
+def _max_curvature_param(q: AnySegment) -> float:
+    return max_curvature_param3(q) if isinstance(q, SpatialPHQuintic) else q.max_curvature_param
 
 
 @dataclass(frozen=True)
@@ -134,7 +156,7 @@ class SpeedProfile:
             object.__setattr__(self, name, x)
 
     @staticmethod
-    def constant(path: PHPath | PHQuintic, v: float, g: float = G0) -> SpeedProfile:
+    def constant(path: AnyPath, v: float, g: float = G0) -> SpeedProfile:
         """Constant speed ``v`` (m/s) over ``path``: one cell per segment."""
         segs = _segments(path)
         speed = args.as_speed(v, "v")
@@ -229,15 +251,16 @@ def _end_speed(value: Any, name: str, cap: float, limits: SpeedLimits) -> float:
     return v
 
 
-def _check_reachable(segs: list[PHQuintic], lat: float, v_min: float) -> None:
+def _check_reachable(segs: list[AnySegment], lat: float, v_min: float) -> None:
     """Refuse a path whose tight turn needs a speed below v_min (exact: the
-    segment's max |kappa| is attained at its stated parameter)."""
+    segment's max |kappa| is attained at its stated parameter; a spatial
+    segment's located by halving, :func:`max_curvature_param3`)."""
     offset = 0.0
     for j, q in enumerate(segs):
         k = q.max_curvature
         need = math.sqrt(lat / k) if k > 0 else math.inf
         if need < v_min:
-            s = offset + q.arc_length(q.max_curvature_param)
+            s = offset + float(q.arc_length(_max_curvature_param(q)))
             raise InvalidInputError(
                 f"limits: at s = {s:.6g} m (segment {j}, |kappa| = {k:.6g} 1/m) the lateral limit "
                 f"a_lat_max = {lat:.6g} m/s^2 needs a speed <= {need:.6g} m/s, below v_min = {v_min:.6g} m/s")
@@ -293,7 +316,7 @@ def _switch_knots(s: F64, kmax: F64, c2: F64, u_f: F64, u_b: F64, a: float) -> t
     return knots, u, np.repeat(kmax, mask.sum(axis=1))
 
 
-def speed_profile(path: PHPath | PHQuintic, limits: SpeedLimits, *, v_start: float | None = None,
+def speed_profile(path: AnyPath, limits: SpeedLimits, *, v_start: float | None = None,
                   v_end: float | None = None) -> SpeedProfile:
     """The time-optimal speed law over ``path`` within ``limits``: speeds in
     [v_min, v_max] (m/s), V^2 |kappa| <= lateral limit on every cell (the
@@ -310,7 +333,10 @@ def speed_profile(path: PHPath | PHQuintic, limits: SpeedLimits, *, v_start: flo
     (finite, conservative accelerations). Refuses (ValueError naming
     ``limits``, with the place, the speed needed and the bound) a path
     whose tight turn needs a speed below v_min, and a path through a
-    stationary point (infinite curvature; ValueError naming ``path``)."""
+    stationary point (infinite curvature; ValueError naming ``path``).
+    ``path`` planar (``PHPath``, ``PHQuintic``) or spatial
+    (``SpatialPHPath``, ``SpatialPHQuintic``: the same law, |kappa| the
+    space curve's)."""
     segs = _segments(path)
     if not isinstance(limits, SpeedLimits):
         raise TypeError(f"limits must be a SpeedLimits, got {args.describe(limits)}")
@@ -318,12 +344,12 @@ def speed_profile(path: PHPath | PHQuintic, limits: SpeedLimits, *, v_start: flo
         if value is not None:
             args.real(value, name, lo=limits.v_min, hi=limits.v_max, unit="m/s")
     for j, q in enumerate(segs):
-        if not q.is_regular:
+        if not (q.is_regular if isinstance(q, PHQuintic) else math.isfinite(q.max_curvature)):
             raise InvalidInputError(f"path: segment {j} has a stationary point (infinite curvature): no speed law")
     lat = limits.lateral
     if lat is not None:
         _check_reachable(segs, lat, limits.v_min)
-    s, kmax = _merge_empty(*profile_cells(segs, _breakpoints(path), lat, limits.v_max))
+    s, kmax = _merge_empty(*profile_cells(segs, _breakpoints(path), lat, limits.v_max, _kernel(segs)))
     vmax2 = limits.v_max ** 2
     with np.errstate(divide="ignore"):
         c2 = np.full(len(kmax), vmax2) if lat is None else np.minimum(vmax2, lat / kmax)
