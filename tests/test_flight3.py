@@ -233,8 +233,8 @@ def test_spatial_setpoints_refusals_name_the_argument() -> None:
             setpoints(path, 10.0, speed=bad)
     with pytest.raises(InvalidInputError, match="speed"):
         setpoints(path, 10.0)
-    with pytest.raises(InvalidInputError, match="limits"):
-        setpoints(path, 10.0, limits=SpeedLimits(5.0, 20.0))
+    with pytest.raises(InvalidInputError, match="exactly one of speed, profile, limits"):
+        setpoints(path, 10.0, speed=10.0, limits=SpeedLimits(5.0, 20.0))  # a law each: which one?
     with pytest.raises(InvalidInputError, match="interpolator"):
         setpoints(path, 10.0, speed=10.0, interpolator="farouki_shah")
     with pytest.raises(TypeError, match="path"):

@@ -135,17 +135,13 @@ def setpoints(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, rate_
 
     A spatial path (``SpatialPHPath``, ``SpatialPHQuintic``) gives
     :class:`phfast.flight.spatial.Setpoints3` (with ``z``, ``climb_angle``
-    and ``torsion``) at a constant ``speed`` only: ``profile``, ``limits``
-    or another interpolator than ``"exact"`` is refused naming it."""
+    and ``torsion``) by the same laws
+    (:func:`phfast.flight.spatial.spatial_setpoints`); another interpolator
+    than ``"exact"`` is refused naming it."""
     if isinstance(path, (SpatialPHPath, SpatialPHQuintic)):
-        for name, law in (("profile", profile), ("limits", limits)):
-            if law is not None:
-                raise InvalidInputError(f"{name}: a spatial path is flown at a constant speed only (give speed)")
         if interpolator != "exact":
             raise InvalidInputError(f"interpolator: a spatial path takes 'exact' only, got {interpolator!r}")
-        if speed is None:
-            raise InvalidInputError("speed: a spatial path needs a constant speed (m/s)")
-        return spatial_setpoints(path, rate_hz, speed=speed)
+        return spatial_setpoints(path, rate_hz, speed=speed, profile=profile, limits=limits)
     p = as_path(path)
     rate = _rate(rate_hz)
     given = [name for name, v in (("speed", speed), ("profile", profile), ("limits", limits)) if v is not None]

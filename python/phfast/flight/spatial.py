@@ -1,20 +1,21 @@
 """Timed setpoints of spatial paths (``SpatialPHPath``, ``SpatialPHQuintic``)
-at a constant speed, and the path quantities the 3-D exports share.
+flown by a speed law, and the path quantities the 3-D exports share.
 
 Each setpoint is a time ``t`` (s), position ``x``, ``y``, ``z`` (m; x east,
 y north, z up), ``heading`` (rad, in (-pi, pi]: the direction of the
 tangent's horizontal part, east = 0, counter-clockwise; 0 where the tangent
 is vertical), ``climb_angle`` (rad, in [-pi/2, pi/2], positive climbing),
-``speed`` (m/s), ``curvature`` (1/m, >= 0: a space curve has no turning
-sign), signed ``torsion`` (1/m), arc length ``s`` (m) and ``vehicle``
-(int64, 0 for one path). Times are those of
+``speed`` (m/s, the law's at t), ``curvature`` (1/m, >= 0: a space curve
+has no turning sign), signed ``torsion`` (1/m), arc length ``s`` (m) and
+``vehicle`` (int64, 0 for one path). Times are those of
 :func:`phfast.flight.interpolator.time_grid`: ``k / rate_hz`` and the
-duration ``L / v`` at the end. At a segment join the curvature and torsion
-are those of the segment that starts there.
+duration at the end. At a segment join the curvature and torsion are those
+of the segment that starts there.
 
-Only constant speed: the planar time-optimal law (``speed_profile``) takes
-each cell's exact max |kappa| from the planar core batch, which has no
-spatial counterpart; a spatial law would need one core call per cell.
+The law is a constant ``speed``, a ``SpeedProfile`` of the path, or the
+time-optimal law of ``limits`` (:func:`phfast.flight.timelaw.speed_profile`,
+whose cells take their exact max |kappa| from the spatial core batch);
+positions are ``point_at_length(s(t))`` either way.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ import numpy.typing as npt
 from .. import args
 from .._core import SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
-from .interpolator import time_grid
+from .interpolator import MAX_SETPOINTS, time_grid
+from .timelaw import SpeedLimits, SpeedProfile, speed_profile
 
 __all__ = ["COLUMNS3", "Setpoints3", "as_spatial_path", "spatial_setpoints", "locate", "tangents",
            "heading_of"]
@@ -133,25 +135,52 @@ def _per_segment(path: SpatialPHPath, seg: I64, xi: F64, what: str) -> F64:
     return out
 
 
-def spatial_setpoints(path: SpatialPHPath | SpatialPHQuintic, rate_hz: float, *, speed: float) -> Setpoints3:
-    """The setpoints of the spatial ``path`` flown at the constant ``speed``
-    (m/s) at ``rate_hz`` (Hz, finite > 0): ``s = v t`` (the last sample at
-    the path's end), positions ``point_at_length(s)``. More than
-    ``MAX_SETPOINTS`` samples are refused (ValueError naming ``rate_hz``)
-    before any array is allocated."""
+def _law(p: SpatialPHPath, rate: float, speed: Any, profile: Any, limits: Any) -> SpeedProfile:
+    """The one law given (module doc), checked; refused naming the argument."""
+    given = [name for name, v in (("speed", speed), ("profile", profile), ("limits", limits)) if v is not None]
+    if len(given) != 1:
+        raise InvalidInputError(f"give exactly one of speed, profile, limits; got {given or 'none'}")
+    if not p.length > 0:
+        raise InvalidInputError(f"path has length {p.length!r} m: no setpoints")
+    if speed is not None:
+        return SpeedProfile.constant(p, args.as_speed(speed, "speed"))
+    if profile is not None:
+        if not isinstance(profile, SpeedProfile):
+            raise TypeError(f"profile must be a SpeedProfile, got {args.describe(profile)}")
+        if abs(profile.length - p.length) > 1e-12 * max(1.0, p.length):
+            raise InvalidInputError(f"profile is the law of a path of {profile.length!r} m, not of this one "
+                                    f"({p.length!r} m)")
+        return profile
+    if not isinstance(limits, SpeedLimits):
+        raise TypeError(f"limits must be a SpeedLimits, got {args.describe(limits)}")
+    # the fastest law takes at least L / v_max: refuse before building it
+    args.check_size(math.floor(p.length / limits.v_max * rate) + 2, "rate_hz", MAX_SETPOINTS, "setpoints")
+    return speed_profile(p, limits)
+
+
+def spatial_setpoints(path: SpatialPHPath | SpatialPHQuintic, rate_hz: float, *, speed: float | None = None,
+                      profile: SpeedProfile | None = None, limits: SpeedLimits | None = None) -> Setpoints3:
+    """The setpoints of the spatial ``path`` at ``rate_hz`` (Hz, finite > 0)
+    flown by exactly one law: a constant ``speed`` (m/s; ``s = v t``),
+    ``profile`` (a SpeedProfile of this path) or ``limits`` (the
+    time-optimal :func:`phfast.flight.timelaw.speed_profile` from and to the
+    fastest speeds allowed). Positions ``point_at_length(s(t))``, the last
+    sample at the path's end. More than ``MAX_SETPOINTS`` samples are
+    refused (ValueError naming ``rate_hz``) before any array is allocated."""
     p = as_spatial_path(path)
     rate = args.real(rate_hz, "rate_hz", lo=0.0, lo_open=True, unit="Hz")
-    v = args.as_speed(speed, "speed")
-    duration = p.length / v
-    if not duration > 0:
-        raise InvalidInputError(f"path has length {p.length!r} m: no setpoints")
-    t = time_grid(duration, rate)  # the size check, before allocating
-    s = np.minimum(t * v, p.length)
+    if speed is not None:  # the size check before the profile's cells
+        v = args.as_speed(speed, "speed")
+        if p.length > 0:
+            time_grid(p.length / v, rate)
+    prof = _law(p, rate, speed, profile, limits)
+    t = time_grid(prof.duration, rate)  # the size check, before allocating
+    s = prof.length_at(t)
     s[-1] = p.length
     seg, xi = locate(p, s)
     pts = np.asarray(p.point_at_length(s), dtype=float).reshape(-1, 3)
     tan = tangents(p, seg, xi)
     return Setpoints3(t=t, x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], heading=heading_of(tan),
-                      climb_angle=_per_segment(p, seg, xi, "climb_angle"), speed=np.full(len(t), v),
+                      climb_angle=_per_segment(p, seg, xi, "climb_angle"), speed=prof.speed_at_time(t),
                       curvature=_per_segment(p, seg, xi, "curvature"), torsion=_per_segment(p, seg, xi, "torsion"),
                       s=s, vehicle=np.zeros(len(t), dtype=np.int64))
