@@ -8,6 +8,7 @@ from .interpolator import ParameterSteps, exact_parameters, farouki_shah, farouk
 from .polyline import Polyline, chord_deviation_bound, polyline
 from .spatial import COLUMNS3, Setpoints3, spatial_setpoints
 from .setpoints import COLUMNS, INTERPOLATORS, Setpoints, setpoints, swarm_setpoints
+from .swarm3_flight import swarm_paths3, swarm_setpoints3, write_swarm3
 from .timelaw import G0, SpeedLimits, SpeedProfile, speed_profile
 
 __all__ = [
@@ -31,4 +32,7 @@ __all__ = [
     "COLUMNS3",
     "Setpoints3",
     "spatial_setpoints",
+    "swarm_paths3",
+    "swarm_setpoints3",
+    "write_swarm3",
 ]

@@ -26,8 +26,10 @@ from .. import args
 from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
 from ..swarm.results import SwarmPlan
+from ..swarm3.plan import SwarmPlan3
 from .interpolator import MAX_SETPOINTS, MAX_STEPS, as_path, as_profile, farouki_shah, time_grid
 from .spatial import Setpoints3, spatial_setpoints
+from .swarm3_flight import swarm_setpoints3
 from .timelaw import G0, SpeedLimits, SpeedProfile, speed_profile
 
 __all__ = ["COLUMNS", "INTERPOLATORS", "Setpoints", "setpoints", "swarm_setpoints"]
@@ -180,7 +182,11 @@ def setpoints(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, rate_
 ARRIVAL_RTOL = 1e-9
 
 
-def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints:
+@overload
+def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints: ...
+@overload
+def swarm_setpoints(plan: SwarmPlan3, rate_hz: float, g: float = G0) -> Setpoints3: ...
+def swarm_setpoints(plan: SwarmPlan | SwarmPlan3, rate_hz: float, g: float = G0) -> Setpoints | Setpoints3:
     """Every vehicle of a feasible ``plan`` at its constant speed on ONE time
     base ``time_grid(plan.arrival_time, rate_hz)`` (all depart at t = 0 and
     arrive together), stacked vehicle by vehicle (``vehicle`` = index).
@@ -188,11 +194,16 @@ def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints
     an infeasible plan, one without a finite arrival time, and one whose
     vehicle's L / v differs from the arrival time by more than
     :data:`ARRIVAL_RTOL`; more than :data:`MAX_SETPOINTS` samples in all
-    (ValueError naming ``rate_hz``) before allocating."""
-    if not isinstance(plan, SwarmPlan):
-        raise TypeError(f"plan must be a SwarmPlan, got {args.describe(plan)}")
-    rate = _rate(rate_hz)
+    (ValueError naming ``rate_hz``) before allocating. A 3-D swarm
+    (:class:`phfast.swarm3.SwarmPlan3`) gives the same on its paths,
+    :func:`phfast.flight.swarm3_flight.swarm_setpoints3` (``g`` checked,
+    unused: no bank column)."""
     gg = args.real(g, "g", lo=0.0, lo_open=True, unit="m/s^2")
+    if isinstance(plan, SwarmPlan3):
+        return swarm_setpoints3(plan, rate_hz)
+    if not isinstance(plan, SwarmPlan):
+        raise TypeError(f"plan must be a SwarmPlan or a SwarmPlan3, got {args.describe(plan)}")
+    rate = _rate(rate_hz)
     arrival = plan.arrival_time
     if not plan.feasible:
         raise InvalidInputError(f"plan is infeasible ({plan.reason}): no setpoints")

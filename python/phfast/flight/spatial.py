@@ -33,7 +33,7 @@ from ..errors import InvalidInputError
 from .interpolator import MAX_SETPOINTS, time_grid
 from .timelaw import SpeedLimits, SpeedProfile, speed_profile
 
-__all__ = ["COLUMNS3", "Setpoints3", "as_spatial_path", "spatial_setpoints", "locate", "tangents",
+__all__ = ["COLUMNS3", "Setpoints3", "as_spatial_path", "spatial_setpoints", "setpoints_at", "locate", "tangents",
            "heading_of"]
 
 F64 = npt.NDArray[np.float64]
@@ -177,10 +177,18 @@ def spatial_setpoints(path: SpatialPHPath | SpatialPHQuintic, rate_hz: float, *,
     t = time_grid(prof.duration, rate)  # the size check, before allocating
     s = prof.length_at(t)
     s[-1] = p.length
-    seg, xi = locate(p, s)
-    pts = np.asarray(p.point_at_length(s), dtype=float).reshape(-1, 3)
-    tan = tangents(p, seg, xi)
+    return setpoints_at(p, t, s, prof.speed_at_time(t))
+
+
+def setpoints_at(path: SpatialPHPath, t: F64, s: F64, speed: F64, vehicle: int = 0) -> Setpoints3:
+    """The setpoints of ``path`` at times ``t`` (s) where it is at arc
+    lengths ``s`` (m, in [0, L]) flying at ``speed`` (m/s): positions
+    ``point_at_length(s)``, the frame quantities of the segment there."""
+    seg, xi = locate(path, s)
+    pts = np.asarray(path.point_at_length(s), dtype=float).reshape(-1, 3)
+    tan = tangents(path, seg, xi)
     return Setpoints3(t=t, x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], heading=heading_of(tan),
-                      climb_angle=_per_segment(p, seg, xi, "climb_angle"), speed=prof.speed_at_time(t),
-                      curvature=_per_segment(p, seg, xi, "curvature"), torsion=_per_segment(p, seg, xi, "torsion"),
-                      s=s, vehicle=np.zeros(len(t), dtype=np.int64))
+                      climb_angle=_per_segment(path, seg, xi, "climb_angle"), speed=speed,
+                      curvature=_per_segment(path, seg, xi, "curvature"),
+                      torsion=_per_segment(path, seg, xi, "torsion"), s=s,
+                      vehicle=np.full(len(t), vehicle, dtype=np.int64))
