@@ -75,6 +75,10 @@ def test_positions_are_each_path_at_its_speed_times_t(rate: float) -> None:
 def test_refusals_name_the_argument(tmp_path) -> None:
     with pytest.raises(TypeError, match="plan"):
         swarm_setpoints3("plan", 10.0)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="plan"):
+        swarm_setpoints("plan", 10.0, g=-1.0)  # type: ignore[call-overload]
+    with pytest.raises(ValueError, match="g"):
+        swarm_setpoints(PLAN, 10.0, g=0.0)
     for bad in (0.0, -1.0, math.nan, math.inf):
         with pytest.raises(ValueError, match="rate_hz"):
             swarm_setpoints3(PLAN, bad)

@@ -198,11 +198,11 @@ def swarm_setpoints(plan: SwarmPlan | SwarmPlan3, rate_hz: float, g: float = G0)
     (:class:`phfast.swarm3.SwarmPlan3`) gives the same on its paths,
     :func:`phfast.flight.swarm3_flight.swarm_setpoints3` (``g`` checked,
     unused: no bank column)."""
+    if not isinstance(plan, (SwarmPlan, SwarmPlan3)):
+        raise TypeError(f"plan must be a SwarmPlan or a SwarmPlan3, got {args.describe(plan)}")
     gg = args.real(g, "g", lo=0.0, lo_open=True, unit="m/s^2")
     if isinstance(plan, SwarmPlan3):
         return swarm_setpoints3(plan, rate_hz)
-    if not isinstance(plan, SwarmPlan):
-        raise TypeError(f"plan must be a SwarmPlan or a SwarmPlan3, got {args.describe(plan)}")
     rate = _rate(rate_hz)
     arrival = plan.arrival_time
     if not plan.feasible:
