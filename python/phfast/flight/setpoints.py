@@ -26,8 +26,10 @@ from .. import args
 from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
 from ..swarm.results import SwarmPlan
+from ..swarm3.plan import SwarmPlan3
 from .interpolator import MAX_SETPOINTS, MAX_STEPS, as_path, as_profile, farouki_shah, time_grid
 from .spatial import Setpoints3, spatial_setpoints
+from .swarm3_flight import swarm_setpoints3
 from .timelaw import G0, SpeedLimits, SpeedProfile, speed_profile
 
 __all__ = ["COLUMNS", "INTERPOLATORS", "Setpoints", "setpoints", "swarm_setpoints"]
@@ -135,17 +137,13 @@ def setpoints(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, rate_
 
     A spatial path (``SpatialPHPath``, ``SpatialPHQuintic``) gives
     :class:`phfast.flight.spatial.Setpoints3` (with ``z``, ``climb_angle``
-    and ``torsion``) at a constant ``speed`` only: ``profile``, ``limits``
-    or another interpolator than ``"exact"`` is refused naming it."""
+    and ``torsion``) by the same laws
+    (:func:`phfast.flight.spatial.spatial_setpoints`); another interpolator
+    than ``"exact"`` is refused naming it."""
     if isinstance(path, (SpatialPHPath, SpatialPHQuintic)):
-        for name, law in (("profile", profile), ("limits", limits)):
-            if law is not None:
-                raise InvalidInputError(f"{name}: a spatial path is flown at a constant speed only (give speed)")
         if interpolator != "exact":
             raise InvalidInputError(f"interpolator: a spatial path takes 'exact' only, got {interpolator!r}")
-        if speed is None:
-            raise InvalidInputError("speed: a spatial path needs a constant speed (m/s)")
-        return spatial_setpoints(path, rate_hz, speed=speed)
+        return spatial_setpoints(path, rate_hz, speed=speed, profile=profile, limits=limits)
     p = as_path(path)
     rate = _rate(rate_hz)
     given = [name for name, v in (("speed", speed), ("profile", profile), ("limits", limits)) if v is not None]
@@ -184,7 +182,11 @@ def setpoints(path: PHPath | PHQuintic | SpatialPHPath | SpatialPHQuintic, rate_
 ARRIVAL_RTOL = 1e-9
 
 
-def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints:
+@overload
+def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints: ...
+@overload
+def swarm_setpoints(plan: SwarmPlan3, rate_hz: float, g: float = G0) -> Setpoints3: ...
+def swarm_setpoints(plan: SwarmPlan | SwarmPlan3, rate_hz: float, g: float = G0) -> Setpoints | Setpoints3:
     """Every vehicle of a feasible ``plan`` at its constant speed on ONE time
     base ``time_grid(plan.arrival_time, rate_hz)`` (all depart at t = 0 and
     arrive together), stacked vehicle by vehicle (``vehicle`` = index).
@@ -192,11 +194,16 @@ def swarm_setpoints(plan: SwarmPlan, rate_hz: float, g: float = G0) -> Setpoints
     an infeasible plan, one without a finite arrival time, and one whose
     vehicle's L / v differs from the arrival time by more than
     :data:`ARRIVAL_RTOL`; more than :data:`MAX_SETPOINTS` samples in all
-    (ValueError naming ``rate_hz``) before allocating."""
-    if not isinstance(plan, SwarmPlan):
-        raise TypeError(f"plan must be a SwarmPlan, got {args.describe(plan)}")
-    rate = _rate(rate_hz)
+    (ValueError naming ``rate_hz``) before allocating. A 3-D swarm
+    (:class:`phfast.swarm3.SwarmPlan3`) gives the same on its paths,
+    :func:`phfast.flight.swarm3_flight.swarm_setpoints3` (``g`` checked,
+    unused: no bank column)."""
+    if not isinstance(plan, (SwarmPlan, SwarmPlan3)):
+        raise TypeError(f"plan must be a SwarmPlan or a SwarmPlan3, got {args.describe(plan)}")
     gg = args.real(g, "g", lo=0.0, lo_open=True, unit="m/s^2")
+    if isinstance(plan, SwarmPlan3):
+        return swarm_setpoints3(plan, rate_hz)
+    rate = _rate(rate_hz)
     arrival = plan.arrival_time
     if not plan.feasible:
         raise InvalidInputError(f"plan is infeasible ({plan.reason}): no setpoints")
