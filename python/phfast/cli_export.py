@@ -176,10 +176,24 @@ def _write_all(outputs: list[tuple[str, Path, str]], say: Callable[[str], None],
 def write_plan_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str, Any],
                        say: Callable[[str], None], note: Callable[[str], None]) -> None:
     """Writes the exports of one plan (``data``: its control-point JSON)."""
+    _write_one_plan(req, sc, result, data, say, note, spatial=False)
+
+
+def write_plan3_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str, Any],
+                        say: Callable[[str], None], note: Callable[[str], None]) -> None:
+    """Writes the exports of one 3-D plan (``data``: its JSON, the spatial
+    control points): missions fly the path's own z, not ``altitude_m``."""
+    _write_one_plan(req, sc, result, data, say, note, spatial=True)
+
+
+def _write_one_plan(req: ExportRequest, sc: Any, result: Any, data: dict[str, Any],
+                    say: Callable[[str], None], note: Callable[[str], None], *, spatial: bool) -> None:
     from .flight.export import write_control_points_json, write_csv, write_geojson
+    from .flight.export3 import write_geojson3
     from .flight.mission import write_qgc_plan, write_wpl
     from .flight.setpoints import setpoints
 
+    geojson = write_geojson3 if spatial else write_geojson
     path = result.path
     out: list[tuple[str, Path, str]] = []
     for fmt, file in req.exports:
@@ -189,48 +203,16 @@ def write_plan_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str,
             note(f"--export {fmt}: no path was built; {file} is not written")
         elif fmt == "geojson":
             props = {"feasible": result.feasible, "method": result.method, "scenario": sc.name}
-            out.append((fmt, file, _text(write_geojson, [path], tolerance=req.tolerance, origin=req.origin,
+            out.append((fmt, file, _text(geojson, [path], tolerance=req.tolerance, origin=req.origin,
                                          properties=props, obstacles=list(sc.obstacles))))
         elif fmt == "csv":
             out.append((fmt, file, _text(write_csv, setpoints(path, req.rate, speed=req.speed))))
         elif not result.feasible:
             note(f"--export {fmt}: the plan is infeasible; no mission is written to {file}")
         else:
-            kw = {"origin": req.origin, "altitude_m": sc.altitude_m, "tolerance": req.tolerance}
-            if fmt == "qgc":
-                out.append((fmt, file, _text(write_qgc_plan, path, speed=req.speed, **kw)))
-            else:
-                out.append((fmt, file, _text(write_wpl, path, **kw)))
-    _write_all(out, say, "{fmt:<11} {file}")
-
-
-def write_plan3_exports(req: ExportRequest, sc: Any, result: Any, data: dict[str, Any],
-                        say: Callable[[str], None], note: Callable[[str], None]) -> None:
-    """Writes the exports of one 3-D plan (``data``: its JSON, the spatial
-    control points)."""
-    from .flight.export import write_control_points_json, write_csv
-    from .flight.export3 import write_geojson3
-    from .flight.mission import write_qgc_plan, write_wpl
-    from .flight.spatial import spatial_setpoints
-
-    path = result.path
-    out: list[tuple[str, Path, str]] = []
-    for fmt, file in req.exports:
-        if fmt == "json":
-            out.append((fmt, file, _text(write_control_points_json, data)))
-        elif path is None:
-            note(f"--export {fmt}: no path was built; {file} is not written")
-        elif fmt == "geojson":
-            props = {"feasible": result.feasible, "method": result.method, "scenario": sc.name}
-            out.append((fmt, file, _text(write_geojson3, [path], tolerance=req.tolerance, origin=req.origin,
-                                         properties=props, obstacles=list(sc.obstacles))))
-        elif fmt == "csv":
-            assert req.speed is not None  # check_exports requires --speed for csv
-            out.append((fmt, file, _text(write_csv, spatial_setpoints(path, req.rate, speed=req.speed))))
-        elif not result.feasible:
-            note(f"--export {fmt}: the plan is infeasible; no mission is written to {file}")
-        else:
-            kw = {"origin": req.origin, "tolerance": req.tolerance}
+            kw: dict[str, Any] = {"origin": req.origin, "tolerance": req.tolerance}
+            if not spatial:
+                kw["altitude_m"] = sc.altitude_m
             if fmt == "qgc":
                 out.append((fmt, file, _text(write_qgc_plan, path, speed=req.speed, **kw)))
             else:

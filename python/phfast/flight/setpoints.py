@@ -16,7 +16,7 @@ starts there.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any, overload
 
 import numpy as np
@@ -27,6 +27,7 @@ from .._core import PHPath, PHQuintic, SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
 from ..swarm.results import SwarmPlan
 from ..swarm3.plan import SwarmPlan3
+from .columns import ColumnTable
 from .interpolator import MAX_SETPOINTS, MAX_STEPS, as_path, as_profile, farouki_shah, time_grid
 from .spatial import Setpoints3, spatial_setpoints
 from .swarm3_flight import swarm_setpoints3
@@ -46,7 +47,7 @@ INTERPOLATORS = ("exact", "farouki_shah", "farouki_shah_2")
 
 
 @dataclass(frozen=True)
-class Setpoints:
+class Setpoints(ColumnTable):
     """Timed setpoints as columns of equal length (module doc for units);
     float64 arrays except ``vehicle`` (int64). Read-only."""
 
@@ -60,27 +61,7 @@ class Setpoints:
     s: np.ndarray
     vehicle: np.ndarray
 
-    def __post_init__(self) -> None:
-        n = None
-        for f in fields(self):
-            dtype = np.int64 if f.name == "vehicle" else np.float64
-            a = np.ascontiguousarray(getattr(self, f.name), dtype=dtype)
-            if a.ndim != 1 or (n is not None and len(a) != n):
-                raise InvalidInputError(f"Setpoints.{f.name} must be 1-D of the same length as t")
-            n = len(a)
-            a.setflags(write=False)
-            object.__setattr__(self, f.name, a)
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    def columns(self) -> dict[str, np.ndarray]:
-        """The columns by name, in :data:`COLUMNS` order."""
-        return {c: getattr(self, c) for c in COLUMNS}
-
-    def as_array(self) -> F64:
-        """``(n, 9)`` float64, columns in :data:`COLUMNS` order."""
-        return np.column_stack([getattr(self, c).astype(np.float64) for c in COLUMNS])
+    COLUMN_ORDER = COLUMNS
 
 
 def _heading(tangent: F64) -> F64:

@@ -21,7 +21,7 @@ positions are ``point_at_length(s(t))`` either way.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -30,6 +30,7 @@ import numpy.typing as npt
 from .. import args
 from .._core import SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
+from .columns import ColumnTable
 from .interpolator import MAX_SETPOINTS, time_grid
 from .timelaw import SpeedLimits, SpeedProfile, speed_profile
 
@@ -44,7 +45,7 @@ COLUMNS3 = ("vehicle", "t", "x", "y", "z", "heading", "climb_angle", "speed", "c
 
 
 @dataclass(frozen=True)
-class Setpoints3:
+class Setpoints3(ColumnTable):
     """Timed setpoints of a spatial path as columns of equal length (module
     doc for units); float64 arrays except ``vehicle`` (int64). Read-only."""
 
@@ -60,27 +61,7 @@ class Setpoints3:
     s: np.ndarray
     vehicle: np.ndarray
 
-    def __post_init__(self) -> None:
-        n = None
-        for f in fields(self):
-            dtype = np.int64 if f.name == "vehicle" else np.float64
-            a = np.ascontiguousarray(getattr(self, f.name), dtype=dtype)
-            if a.ndim != 1 or (n is not None and len(a) != n):
-                raise InvalidInputError(f"Setpoints3.{f.name} must be 1-D of the same length as t")
-            n = len(a)
-            a.setflags(write=False)
-            object.__setattr__(self, f.name, a)
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    def columns(self) -> dict[str, np.ndarray]:
-        """The columns by name, in :data:`COLUMNS3` order."""
-        return {c: getattr(self, c) for c in COLUMNS3}
-
-    def as_array(self) -> F64:
-        """``(n, 11)`` float64, columns in :data:`COLUMNS3` order."""
-        return np.column_stack([getattr(self, c).astype(np.float64) for c in COLUMNS3])
+    COLUMN_ORDER = COLUMNS3
 
 
 def as_spatial_path(path: Any, name: str = "path") -> SpatialPHPath:
