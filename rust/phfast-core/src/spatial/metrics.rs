@@ -12,10 +12,14 @@
 //!   (adaptive Gauss-Kronrod, relative 1e-13);
 //! - climb angle `gamma = asin(z' / sigma)`: critical points of `z'/sigma`
 //!   from `z'' sigma - z' sigma'` (degree 7), and the bound check
-//!   `z'^2 - sin^2(gamma_max) sigma^2 <= 0` from the roots of its derivative.
+//!   `z'^2 - sin^2(gamma_max) sigma^2 <= 0` from the roots of its derivative
+//!   (`metrics_climb.rs`).
 //!
 //! Every polynomial is built for the generator scaled by a power of two
 //! `k ~ 1 / max |A_k|` (exact), curvature and torsion scale back by `k^2`.
+//! The polynomials are in power form about `t = 0`; pointwise values come
+//! from the generator in Bernstein form, and a maximum that the power forms
+//! cannot resolve is taken over two halves ([`super::ends`]).
 
 use super::crit::max_by_critical_points;
 use super::curve::SpatialPH;
