@@ -783,3 +783,23 @@ fn twist_in_the_last_1e_9_of_a_generator_1e10_apart() {
     let (tmax, _) = s.max_torsion();
     assert!(tmax >= 4330.0, "max |tau| {tmax:e}, torsion(1) = {:e}", s.torsion(1.0));
 }
+
+#[test]
+#[ignore = "open in obstacles3/search.rs: a crossing's first entry past the search budget on a 1.6e-107 m slab"]
+fn first_entry_of_a_flat_box_past_the_search_budget() {
+    // The seeded CI exploration's find (fuzz/open/clearance3/): like
+    // first_entry_of_a_flat_box_beyond_the_tolerance, a box 1.6e-107 m thin
+    // (GJK's bounds are useless against it); the first-entry search runs out
+    // of nodes and its point is 9.6e-8 m from the box, the tolerance 8.7e-8 m.
+    use phfast_core::obstacles3::{clearance3, scene_tolerance, Shape3};
+    let e = 1e-20;
+    let cp =
+        [[e, -61.8125, -1.0], [6.283185307179586, e, -61.25], [2.0, e, -1.0], [1e-12, e, e], [e, e, e], [e, -61.25, e]];
+    let b =
+        Shape3::cuboid([6.283185307179586, -61.25, e], [41.9375, 28.5, 2.0 * 7.988266617489626e-108], 10.75).unwrap();
+    let c = clearance3(&cp, &b);
+    let tol = scene_tolerance(&cp, &b);
+    assert!(c.intersects, "{c:?}");
+    let here = b.distance_to_point(c.point);
+    assert!(here <= tol, "the first entry {c:?} is {here:e} m away, tol {tol:e}");
+}
