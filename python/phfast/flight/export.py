@@ -132,18 +132,24 @@ def write_csv(setpoints: HasColumns, file: FileLike) -> None:
 # ----------------------------------------------------------------------------
 
 
-def _as_paths(paths: Any) -> list[PathLike]:
-    if isinstance(paths, (PHPath, PHQuintic)):
+def _path_list(paths: Any, kinds: tuple[type, ...], hint: str = "") -> list[Any]:
+    """``paths`` (one curve of the types ``kinds`` or a sequence of them) as
+    a list; TypeError naming ``paths`` / ``paths[i]`` otherwise (``hint``
+    appended to the message)."""
+    names = [k.__name__ for k in kinds]
+    if isinstance(paths, kinds):
         return [paths]
     if isinstance(paths, (str, bytes)) or not hasattr(paths, "__iter__"):
-        raise TypeError(f"paths must be a PHPath, a PHQuintic or a sequence of them (spatial paths: "
-                        f"phfast.flight.export3.to_geojson3), got {args.describe(paths)}")
+        raise TypeError(f"paths must be a {', a '.join(names)} or a sequence of them{hint}, got {args.describe(paths)}")
     out = list(paths)
     for i, p in enumerate(out):
-        if not isinstance(p, (PHPath, PHQuintic)):
-            raise TypeError(f"paths[{i}] must be a PHPath or a PHQuintic (spatial paths: "
-                            f"phfast.flight.export3.to_geojson3), got {args.describe(p)}")
+        if not isinstance(p, kinds):
+            raise TypeError(f"paths[{i}] must be a {' or a '.join(names)}{hint}, got {args.describe(p)}")
     return out
+
+
+def _as_paths(paths: Any) -> list[PathLike]:
+    return _path_list(paths, (PHPath, PHQuintic), " (spatial paths: phfast.flight.export3.to_geojson3)")
 
 
 def _circle_sides(radius: float, tolerance: float) -> int:

@@ -33,7 +33,7 @@ from .._core import SpatialPHPath, SpatialPHQuintic
 from ..errors import InvalidInputError
 from ..geometry import Circle, Obstacle, Polygon, Rectangle
 from ..obstacles3 import Box, Cylinder, Obstacle3, Prism, Sphere
-from .export import FileLike, _finite_or_none, obstacle_ring, write_text
+from .export import FileLike, _finite_or_none, _path_list, obstacle_ring, write_text
 from .geo import Origin, as_origin, check_placement, local3_to_wgs84
 from .polyline import polyline
 
@@ -72,16 +72,7 @@ def obstacle3_ring(obstacle: Obstacle3, tolerance: float) -> tuple[np.ndarray, f
 
 
 def _as_paths3(paths: Any) -> list[SpatialPathLike]:
-    if isinstance(paths, (SpatialPHPath, SpatialPHQuintic)):
-        return [paths]
-    if isinstance(paths, (str, bytes)) or not hasattr(paths, "__iter__"):
-        raise TypeError(f"paths must be a SpatialPHPath, a SpatialPHQuintic or a sequence of them, "
-                        f"got {args.describe(paths)}")
-    out = list(paths)
-    for i, p in enumerate(out):
-        if not isinstance(p, (SpatialPHPath, SpatialPHQuintic)):
-            raise TypeError(f"paths[{i}] must be a SpatialPHPath or a SpatialPHQuintic, got {args.describe(p)}")
-    return out
+    return _path_list(paths, (SpatialPHPath, SpatialPHQuintic))
 
 
 def _as_obstacles3(obstacles: Any) -> list[Obstacle3]:
